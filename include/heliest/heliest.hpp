@@ -3,8 +3,10 @@
 // Umbrella header: everything the library offers.
 
 #include "heliest/common/chi_square.hpp"
+#include "heliest/common/constants.hpp"
 #include "heliest/common/finite.hpp"
 #include "heliest/common/status.hpp"
+#include "heliest/common/time.hpp"
 #include "heliest/common/update_result.hpp"
 #include "heliest/math/euler.hpp"
 #include "heliest/math/kernels.hpp"

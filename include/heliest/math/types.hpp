@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 
+#include "heliest/common/constants.hpp"
+
 namespace heliest {
 
 template <typename Scalar> using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -14,10 +16,5 @@ template <typename Scalar> using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
 template <typename Scalar> using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 template <typename Scalar> using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
 template <typename Scalar> using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
-
-/// pi, without relying on the non-standard M_PI.
-inline constexpr double pi = 3.14159265358979323846;
-/// Degrees to radians.
-inline constexpr double deg = pi / 180.0;
 
 }  // namespace heliest
