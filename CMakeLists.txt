@@ -12,10 +12,10 @@ option(HELIEST_BUILD_SIM "Build the helicopter simulator (sim/)" ${HELIEST_IS_TO
 option(HELIEST_BUILD_TOOLS "Build the CAN reader and the command-line tools (src/, tools/)" ${HELIEST_IS_TOP})
 option(HELIEST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HELIEST_IS_TOP})
 option(HELIEST_SANITIZE "Build the project's own targets with ASan and UBSan" OFF)
-option(HELIEST_FUZZ "Build the libFuzzer targets (clang; tools/run-fuzz): everything instrumented" OFF)
+option(HELIEST_FUZZ "Also build the libFuzzer targets (clang; the sanitizer build): everything coverage-instrumented" OFF)
 if(HELIEST_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "HELIEST_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (tools/run-fuzz does)")
+    message(FATAL_ERROR "HELIEST_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (tools/run-tests --sanitize does)")
   endif()
   # Coverage instrumentation and the sanitizers on every translation unit, so that libFuzzer sees
   # inside the CAN library too; the fuzz targets add -fsanitize=fuzzer for libFuzzer's main().
@@ -41,10 +41,11 @@ add_library(heliest_project_flags INTERFACE)
 target_compile_options(heliest_project_flags INTERFACE -Wall -Wextra -Wpedantic -Werror)
 if(HELIEST_SANITIZE)
   # GCC 12 with the sanitizers' instrumentation reports maybe-uninitialized inside the standard
-  # library (std::function in <regex>) where nothing is: kept as a warning, not an error, there.
+  # library (std::function in <regex>) where nothing is: kept as a warning, not an error, there
+  # (clang, which tools/run-tests --sanitize uses, has no such warning).
   target_compile_options(heliest_project_flags INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-    -Wno-error=maybe-uninitialized)
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
   target_link_options(heliest_project_flags INTERFACE -fsanitize=address,undefined)
 endif()
 target_compile_features(heliest_project_flags INTERFACE cxx_std_17)

@@ -1,9 +1,3 @@
-# A fuzzing build (HELIEST_FUZZ, clang, tools/run-fuzz) builds the fuzz targets and nothing else.
-if(HELIEST_FUZZ)
-  add_subdirectory(fuzz)
-  return()
-endif()
-
 find_package(GTest QUIET)
 if(NOT GTest_FOUND)
   message(WARNING "heliest: GoogleTest not found, tests not built (tools/setup test installs it)")

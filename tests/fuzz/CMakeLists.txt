@@ -1,23 +1,29 @@
 # Fuzz targets (issue 7): the frame decoder, the candump reader, the sensor CSV reader and the
-# Estimator. With HELIEST_FUZZ=ON (clang; tools/run-fuzz) each is a libFuzzer binary; otherwise each
-# links replay_main.cpp and ctest replays the committed corpus (corpus/<target>/: hand-made hostile
-# inputs and every input a fuzzing run once failed on) and seeds made from a simulated capture.
+# Estimator. ctest replays the committed corpus (corpus/<target>/: hand-made hostile inputs and every
+# input a fuzzing run once failed on) and seeds made from a simulated capture through each target's
+# replay binary; with HELIEST_FUZZ=ON (clang: the sanitizer build, tools/run-tests --sanitize) each
+# is also a libFuzzer binary for tools/run-fuzz.
 set(fuzz_targets frame_decoder estimator)
 if(TARGET heliest_can_io)
   list(APPEND fuzz_targets candump sensor_csv)
 endif()
 
+# Each target's LLVMFuzzerTestOneInput is compiled once (an object library) and linked twice: with
+# replay_main.cpp as heliest_fuzz_<t>_replay (what ctest runs, in every build) and, in a HELIEST_FUZZ
+# build, with libFuzzer's main() as heliest_fuzz_<t> (what tools/run-fuzz runs).
 foreach(t IN LISTS fuzz_targets)
-  add_executable(heliest_fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(heliest_fuzz_${t} PRIVATE heliest::heliest heliest_project_flags)
+  add_library(heliest_fuzz_${t}_input OBJECT fuzz_${t}.cpp)
+  target_link_libraries(heliest_fuzz_${t}_input PUBLIC heliest::heliest heliest_project_flags)
   if(t STREQUAL "candump" OR t STREQUAL "sensor_csv")
-    target_link_libraries(heliest_fuzz_${t} PRIVATE heliest::can_io)
+    target_link_libraries(heliest_fuzz_${t}_input PUBLIC heliest::can_io)
   endif()
+  add_executable(heliest_fuzz_${t}_replay replay_main.cpp)
+  target_link_libraries(heliest_fuzz_${t}_replay PRIVATE heliest_fuzz_${t}_input)
   if(HELIEST_FUZZ)
-    target_compile_options(heliest_fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    add_executable(heliest_fuzz_${t} $<TARGET_OBJECTS:heliest_fuzz_${t}_input>)
+    target_link_libraries(heliest_fuzz_${t} PRIVATE heliest::heliest heliest_project_flags
+                          $<$<OR:$<STREQUAL:${t},candump>,$<STREQUAL:${t},sensor_csv>>:heliest::can_io>)
     target_link_options(heliest_fuzz_${t} PRIVATE -fsanitize=fuzzer)
-  else()
-    target_sources(heliest_fuzz_${t} PRIVATE replay_main.cpp)
   endif()
 endforeach()
 
@@ -27,7 +33,7 @@ endif()
 add_executable(heliest_fuzz_seeds make_seeds.cpp)
 target_link_libraries(heliest_fuzz_seeds PRIVATE heliest::heliest heliest::can_io heliest_project_flags)
 
-if(HELIEST_FUZZ OR NOT TARGET heliest-sim)
+if(NOT TARGET heliest-sim)
   return()
 endif()
 # The replay under ctest: seeds from a 3 s simulated capture, plus the committed corpus.
@@ -39,6 +45,6 @@ add_test(NAME fuzz_seeds_make COMMAND heliest_fuzz_seeds ${CMAKE_CURRENT_BINARY_
 set_tests_properties(fuzz_seeds_capture PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_capture)
 set_tests_properties(fuzz_seeds_make PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_capture FIXTURES_SETUP fuzz_seeds)
 foreach(t IN LISTS fuzz_targets)
-  add_test(NAME fuzz_replay_${t} COMMAND heliest_fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${seeds}/${t})
+  add_test(NAME fuzz_replay_${t} COMMAND heliest_fuzz_${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${seeds}/${t})
   set_tests_properties(fuzz_replay_${t} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_seeds)
 endforeach()
