@@ -19,6 +19,8 @@ add_library(heliest_sim STATIC
   src/faults.cpp)
 add_library(heliest::sim ALIAS heliest_sim)
 target_include_directories(heliest_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The estimate CSV schema (src/io/estimate_csv.hpp, header-only) is shared with heliest-run.
+target_include_directories(heliest_sim PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
 target_link_libraries(heliest_sim PUBLIC heliest::heliest Eigen3::Eigen Threads::Threads PRIVATE heliest_project_flags)
 target_compile_features(heliest_sim PUBLIC cxx_std_17)

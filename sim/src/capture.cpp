@@ -3,17 +3,23 @@
 #include <type_traits>
 #include <variant>
 
+#include "heliest/common/constants.hpp"
+#include "heliest/common/time.hpp"
+
 namespace heliest_sim {
 
 namespace {
 namespace can = heliest::can;
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
-can::TimeTag tag(double t) { return can::TimeTag{can::TimeTag::from_seconds(t).raw}; }
+namespace io = heliest::io;
+using heliest::deg;
+// A sample's time as a time tag: the nearest microsecond (heliest::TimeUs), which the tag holds
+// exactly enough that TimeTag::to_us gives it back.
+can::TimeTag tag(double t) { return can::TimeTag::from_us(heliest::from_seconds(t)); }
 }  // namespace
 
 CaptureRecorder::CaptureRecorder(std::ostream& out, const std::string& interface, const double origin_deg[3])
     : writer_(out, interface),
-      frame_(can::Geodetic{origin_deg[0] * kRadPerDeg, origin_deg[1] * kRadPerDeg, origin_deg[2]}) {}
+      frame_(io::Geodetic{origin_deg[0] * deg, origin_deg[1] * deg, origin_deg[2]}) {}
 
 void CaptureRecorder::add(const SensorSample& sample) {
   std::visit(
@@ -39,7 +45,7 @@ void CaptureRecorder::add(const SensorSample& sample) {
           m.yaw = s.yaw;
           writer_.add(s.t_arrival, m);
         } else {
-          const can::Geodetic g = frame_.to_geodetic({s.position[0], s.position[1], s.position[2]});
+          const io::Geodetic g = frame_.to_geodetic({s.position[0], s.position[1], s.position[2]});
           can::GpsFix m;
           m.time_tag = tag(s.t_valid);
           m.latitude = g.latitude;

@@ -6,6 +6,7 @@
 #include <initializer_list>
 
 #include "heliest_sim/estimator_observer.hpp"
+#include "io/estimate_csv.hpp"
 
 namespace heliest_sim {
 namespace {
@@ -26,25 +27,16 @@ void put(std::string& s, const heliest::Quaternion<double>& q) {
   for (int i = 0; i < 4; ++i) put(s, q.coeffs()(i));
 }
 
-void put_sd(std::string& s, const heliest::Vector6<double>& variance, int first) {
-  for (int i = first; i < first + 3; ++i) put(s, std::sqrt(std::max(0.0, variance(i))));
-}
-
 std::string columns(const char* prefix, std::initializer_list<const char*> names) {
   std::string h;
   for (const char* f : names) h += std::string(",") + prefix + f;
   return h;
 }
 
-// The feedback view every source shares (attitude, position, velocity), then the library's extras.
+// Dead reckoning's view: attitude, position, velocity and its quaternion.
 constexpr std::initializer_list<const char*> kObserved = {
     "phi[rad]", "theta[rad]", "psi[rad]", "north[m]", "east[m]", "down[m]", "vn[m/s]", "ve[m/s]", "vd[m/s]"};
 constexpr std::initializer_list<const char*> kQuaternion = {"q1", "q2", "q3", "q4"};
-constexpr std::initializer_list<const char*> kFilterExtras = {
-    "p[rad/s]",        "q[rad/s]",        "r[rad/s]",        "bias_p[rad/s]",    "bias_q[rad/s]",
-    "bias_r[rad/s]",   "sd_dtheta_x[rad]", "sd_dtheta_y[rad]", "sd_dtheta_z[rad]", "sd_bias_p[rad/s]",
-    "sd_bias_q[rad/s]", "sd_bias_r[rad/s]", "sd_north[m]",     "sd_east[m]",       "sd_down[m]",
-    "sd_vn[m/s]",      "sd_ve[m/s]",      "sd_vd[m/s]"};
 
 void put_observed(std::string& s, const std::optional<ObservedState>& o) {
   if (!o) return blank(s, static_cast<int>(kObserved.size()));
@@ -66,8 +58,7 @@ std::string timeseries_header() {
          "dtheta_x[rad],dtheta_y[rad],dtheta_z[rad],dv_x[m/s],dv_y[m/s],dv_z[m/s],"
          "incl_roll[rad],incl_pitch[rad],compass_yaw[rad],meas_q1,meas_q2,meas_q3,meas_q4,"
          "gps_t_valid[s],gps_north[m],gps_east[m],gps_down[m]" +
-         columns("est_", kObserved) + columns("est_", kQuaternion) + columns("est_", kFilterExtras) +
-         columns("dr_", kObserved) + columns("dr_", kQuaternion) + "\n";
+         heliest::io::estimate_columns("est_") + columns("dr_", kObserved) + columns("dr_", kQuaternion) + "\n";
 }
 
 std::string timeseries_row(const StepRecord& r) {
@@ -112,19 +103,9 @@ std::string timeseries_row(const StepRecord& r) {
   } else {
     blank(s, 4);
   }
-  const heliest::Estimate<double>* e = r.estimate ? r.library : nullptr;
-  put_observed(s, r.estimate);
-  if (e) {
-    put(s, e->attitude);
-    put(s, e->rate);
-    put(s, e->gyro_bias);
-    put_sd(s, e->attitude_variance, 0);
-    put_sd(s, e->attitude_variance, 3);
-    put_sd(s, e->translation_variance, 0);
-    put_sd(s, e->translation_variance, 3);
-  } else {
-    blank(s, static_cast<int>(kQuaternion.size() + kFilterExtras.size()));
-  }
+  // The library's estimate in the one estimate schema (io/estimate_csv.hpp), while it gives one.
+  if (r.estimate && r.library) heliest::io::append_estimate_fields(s, *r.library);
+  else heliest::io::append_no_estimate(s);
   put_observed(s, r.dead_reckoning);
   if (r.dead_reckoning && r.library) put(s, r.library->dr_attitude); else blank(s, 4);
   s += '\n';

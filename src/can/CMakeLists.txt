@@ -1,5 +1,7 @@
-# heliest::can_io: the Linux side of CAN (SocketCAN reader and sender, candump log files), and the
-# WGS-84 <-> local NED conversion of GPS fixes.
+# heliest::can_io, namespace heliest::io: the Linux side of CAN (SocketCAN reader and sender, candump
+# log files, message sources), the WGS-84 <-> local NED conversion of GPS fixes, and (header-only,
+# src/io/) the boundary between messages and the Estimator: message -> sample, Estimate -> 3500,
+# 3501 and CSV, and the loop heliest-run and heliest-soak share.
 #
 # GeographicLib (Debian's libgeographiclib-dev) does the geodesy: a well-kept implementation of the
 # exact ellipsoidal transforms, better than writing them again. Linked statically so that programs

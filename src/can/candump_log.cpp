@@ -5,7 +5,7 @@
 #include <istream>
 #include <ostream>
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 constexpr std::array<std::int8_t, 256> make_hex_table() {
@@ -212,4 +212,4 @@ void CandumpWriter::write(std::int64_t ns, const std::string& interface, const c
   write(r);
 }
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

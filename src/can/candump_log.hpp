@@ -11,16 +11,19 @@
 #include <vector>
 
 #include "heliest/can/frame.hpp"
+#include "heliest/common/time.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 
+// The timestamp is kept as the file writes it (whole seconds and nanoseconds, so that a 9-digit
+// log round-trips exactly); programs take it as heliest::TimeUs through time_us().
 struct LogRecord {
   std::int64_t seconds = 0;      // timestamp, whole seconds
   std::uint32_t nanoseconds = 0;  // and its fraction
   std::string interface;
   can::Frame frame;
 
-  double time() const { return static_cast<double>(seconds) + nanoseconds * 1e-9; }
+  TimeUs time_us() const { return seconds * us_per_second + nanoseconds / 1000; }
 };
 
 enum class LineKind { kRecord, kBlank, kMalformed };
@@ -70,4 +73,4 @@ class CandumpWriter {
   int digits_;
 };
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -9,7 +9,7 @@
 #include "can/candump_log.hpp"
 #include "heliest/can/codec.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 
 class CaptureWriter {
  public:
@@ -45,4 +45,4 @@ class CaptureWriter {
   std::uint64_t frames_ = 0, saturated_ = 0, refused_ = 0;
 };
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

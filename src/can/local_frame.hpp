@@ -6,7 +6,7 @@
 
 #include <GeographicLib/LocalCartesian.hpp>
 
-namespace heliest::can {
+namespace heliest::io {
 
 struct Geodetic {
   double latitude = 0;   // rad
@@ -17,19 +17,6 @@ struct Geodetic {
 struct Ned {
   double north = 0, east = 0, down = 0;  // m
 };
-
-struct Ecef {
-  double x = 0, y = 0, z = 0;  // m
-};
-
-namespace wgs84 {
-inline constexpr double kA = 6378137.0;            // semi-major axis, m
-inline constexpr double kF = 1.0 / 298.257223563;  // flattening
-inline constexpr double kE2 = kF * (2.0 - kF);     // first eccentricity squared
-}  // namespace wgs84
-
-Ecef to_ecef(const Geodetic& g);
-Geodetic to_geodetic(const Ecef& e);
 
 class LocalFrame {
  public:
@@ -43,4 +30,4 @@ class LocalFrame {
   GeographicLib::LocalCartesian enu_;  // east-north-up about the origin
 };
 
-}  // namespace heliest::can
+}  // namespace heliest::io

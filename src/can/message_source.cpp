@@ -7,7 +7,7 @@
 
 #include "can/sensor_csv.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 bool is_heliest_id(std::uint32_t id) {
@@ -28,18 +28,20 @@ bool accept_frame(const can::Frame& f, SourceStats& st, can::TimeTagMonitor& mon
   }
   can::Decoded d = can::decode_counted(f, st.decode);
   if (d.error != can::DecodeError::kOk) return false;
-  const can::TimeCheck c = mon.check(d.message, &out.time_s);
+  const can::TimeCheck c = mon.check(d.message, &out.time_us);
   st.time = mon.stats();
   if (c == can::TimeCheck::kBackwards || c == can::TimeCheck::kRepeated) return false;
   out.message = d.message;
   return true;
 }
 
-// A file read by Reader (CandumpReader or SensorCsvReader): both count lines and keep line errors.
+// A stream read by Reader (CandumpReader or SensorCsvReader): both count lines and keep line errors.
+// The stream is a file the source owns, or (open_capture_stream) one the caller keeps filling.
 template <class Reader>
 class FileSource : public MessageSource {
  public:
-  explicit FileSource(std::ifstream in) : in_(std::move(in)), reader_(in_) {}
+  explicit FileSource(std::ifstream in) : file_(std::move(in)), in_(file_), reader_(in_) {}
+  explicit FileSource(std::istream& in) : in_(in), reader_(in_) {}
   const SourceStats& stats() override {
     stats_.lines = reader_.lines();
     stats_.malformed_lines = reader_.malformed_lines();
@@ -48,7 +50,8 @@ class FileSource : public MessageSource {
   }
 
  protected:
-  std::ifstream in_;
+  std::ifstream file_;
+  std::istream& in_;
   Reader reader_;
   can::TimeTagMonitor mon_;
   SourceStats stats_;
@@ -61,7 +64,7 @@ class CaptureSource : public FileSource<CandumpReader> {
     LogRecord r;
     while (reader_.next(r)) {
       if (accept_frame(r.frame, stats_, mon_, out)) {
-        out.receive_ns = r.seconds * 1000000000 + r.nanoseconds;
+        out.receive_us = r.time_us();
         return SourceStatus::kSample;
       }
     }
@@ -82,7 +85,7 @@ class InterfaceSource : public MessageSource {
       switch (socket_.receive(r, idle_ms_)) {
         case ReadStatus::kFrame:
           if (accept_frame(r.frame, stats_, mon_, out)) {
-            out.receive_ns = r.kernel_time_ns;
+            out.receive_us = r.kernel_time_ns / 1000;
             return SourceStatus::kSample;
           }
           break;
@@ -113,11 +116,11 @@ class CsvSource : public FileSource<SensorCsvReader> {
     can::AnyMessage m;
     while (reader_.next(m)) {
       ++stats_.frames_read;
-      const can::TimeCheck c = mon_.check(m, &out.time_s);
+      const can::TimeCheck c = mon_.check(m, &out.time_us);
       stats_.time = mon_.stats();
       if (c == can::TimeCheck::kBackwards || c == can::TimeCheck::kRepeated) continue;
       out.message = m;
-      out.receive_ns = 0;
+      out.receive_us = 0;
       return SourceStatus::kSample;
     }
     if (!reader_.header_ok()) {
@@ -142,6 +145,8 @@ std::unique_ptr<MessageSource> open_capture(const std::string& path, std::string
   if (!in) return nullptr;
   return std::make_unique<CaptureSource>(std::move(in));
 }
+
+std::unique_ptr<MessageSource> open_capture_stream(std::istream& in) { return std::make_unique<CaptureSource>(in); }
 
 std::unique_ptr<MessageSource> open_interface(const std::string& interface, int idle_timeout_ms,
                                               std::string* why, const SocketOptions& options) {
@@ -188,4 +193,4 @@ void print_summary(std::ostream& out, const std::string& input, const SourceStat
   }
 }
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -13,13 +13,14 @@
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
 #include "heliest/can/time_tags.hpp"
+#include "heliest/common/time.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 
 struct Sample {
   can::AnyMessage message;
-  double time_s = 0;            // the message's time tag, unwrapped across GPS week rollovers
-  std::int64_t receive_ns = 0;  // kernel receive time (live), log timestamp (capture), 0 (CSV)
+  TimeUs time_us = 0;     // the message's time tag, unwrapped across GPS week rollovers
+  TimeUs receive_us = 0;  // kernel receive time (live), log timestamp (capture), 0 (CSV)
 };
 
 struct SourceStats {
@@ -55,6 +56,9 @@ class MessageSource {
 
 // Each returns nullptr and sets *why when the input cannot be used at all.
 std::unique_ptr<MessageSource> open_capture(const std::string& path, std::string* why);
+// A capture read from a stream the caller keeps (heliest-soak's in-memory bus): kEnd means "nothing
+// more for now"; after the caller appends lines and clears the stream's state, next() goes on.
+std::unique_ptr<MessageSource> open_capture_stream(std::istream& in);
 std::unique_ptr<MessageSource> open_interface(const std::string& interface, int idle_timeout_ms,
                                               std::string* why, const SocketOptions& options = {});
 std::unique_ptr<MessageSource> open_sensor_csv(const std::string& path, std::string* why);
@@ -62,4 +66,4 @@ std::unique_ptr<MessageSource> open_sensor_csv(const std::string& path, std::str
 // The exit summary: one line per group of counts, then the skipped lines with their numbers.
 void print_summary(std::ostream& out, const std::string& input, const SourceStats& s);
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -6,7 +6,7 @@
 #include <istream>
 #include <ostream>
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 enum Col {
@@ -198,4 +198,4 @@ bool SensorCsvReader::next(can::AnyMessage& out) {
   return false;
 }
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -20,7 +20,7 @@
 #include "can/candump_log.hpp"
 #include "heliest/can/codec.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 
 extern const char* const kSensorCsvHeader;
 
@@ -54,4 +54,4 @@ class SensorCsvReader {
   std::vector<LineError> errors_;
 };
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

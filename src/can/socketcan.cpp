@@ -16,7 +16,7 @@
 #include <cstring>
 #include <utility>
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 static_assert(can::kEffFlag == CAN_EFF_FLAG && can::kRtrFlag == CAN_RTR_FLAG &&
@@ -328,4 +328,4 @@ Status CanSocket::send(const can::Frame& frame, int timeout_ms) {
   }
 }
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -11,7 +11,7 @@
 #include "heliest/can/codec.hpp"
 #include "heliest/can/frame.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 
 // Kernel filter: a frame passes when (frame_id & mask) == (id & mask).
 struct Filter {
@@ -128,4 +128,4 @@ class CanSocket {
 // The explanation open() gives for errno `err` (exposed for tests and other front ends).
 std::string explain_open_error(int err, const std::string& interface, const char* step);
 
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -1,7 +1,6 @@
 # CAN: the header-only codec, the DBC, candump logs, SocketCAN, and the vcan checks under QEMU.
 heliest_add_test(heliest_can_codec_tests SOURCES test_codec.cpp LABELS can)
 heliest_add_test(heliest_can_dbc_tests SOURCES test_dbc.cpp LABELS can)
-heliest_add_test(heliest_can_estimator_status_tests SOURCES test_estimator_status.cpp LABELS can)
 heliest_add_test(heliest_can_local_frame_tests SOURCES test_local_frame.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_time_tag_tests SOURCES test_time_tags.cpp LABELS can)
 target_compile_definitions(heliest_can_dbc_tests PRIVATE HELIEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -10,6 +9,9 @@ if(NOT TARGET heliest_can_io)
   return()
 endif()
 heliest_add_test(heliest_can_log_tests SOURCES test_candump_log.cpp LIBS heliest::can_io LABELS can)
+# The io boundary (src/io/): Estimate -> 3500, 3501, CSV; message -> sample; the loop.
+heliest_add_test(heliest_can_estimator_status_tests SOURCES test_estimator_status.cpp LIBS heliest::can_io LABELS can)
+heliest_add_test(heliest_can_io_tests SOURCES test_io_boundary.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_sensor_csv_tests SOURCES test_sensor_csv.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_source_tests SOURCES test_message_source.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_socket_tests SOURCES test_socketcan_native.cpp LIBS heliest::can_io LABELS can)

@@ -82,24 +82,24 @@ BENCHMARK(BM_EncodeImuIncrement);
 
 std::vector<std::string> log_lines(std::size_t n) {
   std::vector<std::string> lines;
-  can_io::LogRecord r;
+  io::LogRecord r;
   r.interface = "vcan0";
   const auto frames = frame_mix(n);
   for (std::size_t i = 0; i < n; ++i) {
     r.seconds = 1700000000 + static_cast<std::int64_t>(i / 100);
     r.nanoseconds = static_cast<std::uint32_t>((i % 100) * 10000000);
     r.frame = frames[i];
-    lines.push_back(can_io::format_candump_line(r));
+    lines.push_back(io::format_candump_line(r));
   }
   return lines;
 }
 
 void BM_ParseCandumpLine(benchmark::State& state) {
   const auto lines = log_lines(4096);
-  can_io::LogRecord r;
+  io::LogRecord r;
   std::size_t i = 0;
   for (auto _ : state) {
-    const auto k = can_io::parse_candump_line(lines[i++ & 4095], r);
+    const auto k = io::parse_candump_line(lines[i++ & 4095], r);
     benchmark::DoNotOptimize(k);
     benchmark::DoNotOptimize(r);
   }
@@ -114,8 +114,8 @@ void BM_ReadAndDecodeLog(benchmark::State& state) {
   std::int64_t lines = 0;
   for (auto _ : state) {
     std::istringstream in(text);
-    can_io::CandumpReader reader(in);
-    can_io::LogRecord r;
+    io::CandumpReader reader(in);
+    io::LogRecord r;
     can::ErrorCounts counts;
     while (reader.next(r)) benchmark::DoNotOptimize(can::decode_counted(r.frame, counts));
     lines += static_cast<std::int64_t>(reader.lines());
@@ -127,12 +127,12 @@ BENCHMARK(BM_ReadAndDecodeLog)->Unit(benchmark::kMillisecond);
 
 void BM_FormatCandumpLine(benchmark::State& state) {
   const auto frames = frame_mix(4096);
-  can_io::LogRecord r;
+  io::LogRecord r;
   r.interface = "vcan0";
   std::size_t i = 0;
   for (auto _ : state) {
     r.frame = frames[i++ & 4095];
-    std::string s = can_io::format_candump_line(r);
+    std::string s = io::format_candump_line(r);
     benchmark::DoNotOptimize(s);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));

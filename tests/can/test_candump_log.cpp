@@ -10,7 +10,7 @@
 #include "can/capture.hpp"
 #include "heliest/can/codec.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 LogRecord parse_ok(const std::string& line) {
@@ -228,9 +228,9 @@ TEST(CandumpLog, EncodedMessagesSurviveALogAndStillDecode) {
 }
 
 }  // namespace
-}  // namespace heliest::can_io
+}  // namespace heliest::io
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 TEST(CaptureWriter, StampsTheSimulationClockAndCountsRefusedAndSaturatedMessages) {
@@ -265,4 +265,4 @@ TEST(CaptureWriter, StampsTheSimulationClockAndCountsRefusedAndSaturatedMessages
 }
 
 }  // namespace
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -1,4 +1,4 @@
-// heliest's estimator status as a 3500 (can/estimator_status.hpp): every combination of sensor
+// heliest's estimator status as a 3500 (io/system_status.hpp): every combination of sensor
 // health and filter flags survives encode -> frame -> decode, and sits at the documented bits of
 // the validity word on the wire (word 11: bytes 20-21, read here straight from the frame bytes).
 
@@ -7,12 +7,13 @@
 #include <cmath>
 
 #include "heliest/can/codec.hpp"
-#include "heliest/can/estimator_status.hpp"
+#include "io/system_status.hpp"
 
 namespace {
 
 using namespace heliest;
 using namespace heliest::can;
+using heliest::io::system_status;
 
 void set_health(SensorStatus& s, int code) {
   s.timed_out = code == 1;
@@ -40,7 +41,9 @@ TEST(EstimatorStatus, EveryHealthCombinationRoundTrips) {
                     (f & 4 ? flag_attitude_reset : 0u);
           e.gps.fused = 70000u + unsigned(cases);  // wraps modulo 2^16 on the wire
           e.translation_variance << 0.09f, 0.16f, 0.25f, 0.01f, 0.04f, 0.04f;
-          const SystemStatus s = system_status(e, TimeTag{TimeTag::from_seconds(123.5).raw}, 9);
+          e.time_us = 123500000;  // 123.5 s: exactly 123.5 * 2^43 counts on the wire
+          const SystemStatus s = system_status(e, 9);
+          EXPECT_EQ(s.time_tag.raw, std::int64_t{247} << 42);
           Frame fr;
           ASSERT_EQ(encode(s, fr), EncodeStatus::kOk);
           const Decoded d = decode_any(fr);
@@ -77,12 +80,12 @@ TEST(EstimatorStatus, EveryHealthCombinationRoundTrips) {
 TEST(EstimatorStatus, ModesAndNoErrorsBeforeNavigating) {
   Estimate<double> e;
   e.translation_variance.setConstant(1.0);
-  EXPECT_EQ(system_status(e, TimeTag{}).mode, 2);  // initialization
-  EXPECT_EQ(system_status(e, TimeTag{}).horizontal_error, 0.0);
+  EXPECT_EQ(system_status(e).mode, 2);  // initialization
+  EXPECT_EQ(system_status(e).horizontal_error, 0.0);
   e.mode = EstimatorMode::waiting_for_position;
-  EXPECT_EQ(system_status(e, TimeTag{}).mode, 4);  // fine alignment
+  EXPECT_EQ(system_status(e).mode, 4);  // fine alignment
   // A fresh estimate: every sensor timed out, no GPS measurement, BIT failure (IMU silent).
-  const std::uint16_t w = system_status(e, TimeTag{}).validity;
+  const std::uint16_t w = system_status(e).validity;
   EXPECT_EQ(w & 3u, 0u);
   EXPECT_TRUE(w & (1u << 5));
   EXPECT_EQ(int(sensor_health(w, kValidGpsHealthShift)), int(SensorHealthCode::kTimedOut));

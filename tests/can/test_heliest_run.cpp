@@ -83,13 +83,13 @@ TEST_F(HeliestRun, TheEstimateFollowsTheSyntheticTruth) {
   const Result r = run(kRun + " --log " + capture() + " --out " + kDir + "est_truth.csv");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto v = last_row(slurp(kDir + "est_truth.csv"));
-  ASSERT_EQ(v.size(), 15U);
+  ASSERT_EQ(v.size(), 34U);  // time[s], then the estimate CSV schema's 33 columns
   const double t = v[0];
   EXPECT_NEAR(t, 102.99, 1e-9);
   EXPECT_NEAR(v[2], 0, 0.02);                 // roll
   EXPECT_NEAR(v[3], 0, 0.02);                 // pitch
   EXPECT_NEAR(v[4], 0.1 * (t - 100), 0.03);   // yaw
-  for (int i = 8; i < 11; ++i) EXPECT_NEAR(v[i], 0, 0.5) << "position " << i;
+  for (int i = 5; i < 8; ++i) EXPECT_NEAR(v[i], 0, 0.5) << "position " << i;
   EXPECT_NE(r.err.find("mode navigating"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("gps: ok; received 15, fused 15"), std::string::npos) << r.err;
 }

@@ -1,23 +1,36 @@
-// WGS-84 geodetic <-> local NED: against the ellipsoid's radii of curvature for small offsets, known
-// ECEF points, and round trips over a 20 km box at several latitudes.
+// WGS-84 geodetic <-> local NED: against the ellipsoid's radii of curvature for small offsets, a
+// known far point (the pole seen from the equator: the semi-minor axis), and round trips over a
+// 20 km box at several latitudes.
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "can/local_frame.hpp"
+#include "heliest/common/constants.hpp"
 
-namespace heliest::can {
+namespace heliest::io {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = deg;
 
-TEST(LocalFrame, KnownEcefPoints) {
-  const Ecef e = to_ecef({0, 0, 0});
-  EXPECT_NEAR(e.x, 6378137.0, 1e-6);
-  EXPECT_NEAR(e.y, 0, 1e-6);
-  const Ecef pole = to_ecef({90 * kDeg, 0, 0});
-  EXPECT_NEAR(pole.z, 6356752.314245, 1e-5);  // WGS-84 semi-minor axis b = a (1 - f)
-  const Geodetic back = to_geodetic({0, 6378137.0 + 100, 0});
+// The WGS-84 defining constants, the oracle's own (the code under test takes them from GeographicLib).
+namespace wgs84 {
+constexpr double kA = 6378137.0;            // semi-major axis, m
+constexpr double kF = 1.0 / 298.257223563;  // flattening
+constexpr double kE2 = kF * (2.0 - kF);     // first eccentricity squared
+}  // namespace wgs84
+
+TEST(LocalFrame, KnownFarPoints) {
+  // About (0, 0, 0) the local axes are north = ECEF z, east = ECEF y, down = -ECEF x, from (a, 0, 0).
+  const LocalFrame frame({0, 0, 0});
+  const Ned pole = frame.to_ned({90 * kDeg, 0, 0});
+  EXPECT_NEAR(pole.north, wgs84::kA * (1 - wgs84::kF), 1e-5);  // semi-minor axis b = a (1 - f)
+  EXPECT_NEAR(pole.east, 0, 1e-6);
+  EXPECT_NEAR(pole.down, wgs84::kA, 1e-6);
+  const Ned quarter = frame.to_ned({0, 90 * kDeg, 100});
+  EXPECT_NEAR(quarter.east, wgs84::kA + 100, 1e-6);
+  EXPECT_NEAR(quarter.down, wgs84::kA, 1e-6);
+  const Geodetic back = frame.to_geodetic(quarter);
   EXPECT_NEAR(back.latitude, 0, 1e-15);
   EXPECT_NEAR(back.longitude, 90 * kDeg, 1e-15);
   EXPECT_NEAR(back.altitude, 100, 1e-8);
@@ -57,4 +70,4 @@ TEST(LocalFrame, RoundTripsWithinAMicrometre) {
 }
 
 }  // namespace
-}  // namespace heliest::can
+}  // namespace heliest::io

@@ -10,7 +10,7 @@
 #include "can/message_source.hpp"
 #include "can/sensor_csv.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 std::string temp_path(const char* name) {
@@ -120,7 +120,7 @@ TEST(MessageSource, CaptureAndItsSensorCsvGiveTheSameSamples) {
     ASSERT_EQ(ra, rb);
     if (ra != SourceStatus::kSample) break;
     ASSERT_EQ(sa.message.index(), sb.message.index());
-    EXPECT_EQ(sa.time_s, sb.time_s);
+    EXPECT_EQ(sa.time_us, sb.time_us);
     if (auto* m = std::get_if<can::ImuIncrement>(&sa.message))
       EXPECT_EQ(m->delta_theta[0], std::get<can::ImuIncrement>(sb.message).delta_theta[0]);
     else
@@ -153,4 +153,4 @@ TEST(MessageSource, UnusableInputsSayWhy) {
 }
 
 }  // namespace
-}  // namespace heliest::can_io
+}  // namespace heliest::io

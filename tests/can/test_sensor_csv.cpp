@@ -7,7 +7,7 @@
 
 #include "can/sensor_csv.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 std::vector<can::AnyMessage> random_inputs(int n) {
@@ -148,4 +148,4 @@ TEST(SensorCsv, ColumnsMayComeInAnyOrderButNoneMayBeMissing) {
 }
 
 }  // namespace
-}  // namespace heliest::can_io
+}  // namespace heliest::io

@@ -13,7 +13,7 @@
 #define PF_CAN 29
 #endif
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 // Independent probe: does this kernel give out CAN sockets at all?
@@ -68,4 +68,4 @@ TEST(SocketCanNative, ExplanationsNameTheInterfaceAndTheStep) {
 }
 
 }  // namespace
-}  // namespace heliest::can_io
+}  // namespace heliest::io

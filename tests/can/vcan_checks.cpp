@@ -20,7 +20,7 @@
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
 
-namespace heliest::can_io {
+namespace heliest::io {
 namespace {
 
 constexpr const char* kIf = "vcan0";
@@ -368,4 +368,4 @@ TEST(VcanOpen, MissingNonCanAndClassicOnlyInterfacesGetClearMessages) {
 }
 
 }  // namespace
-}  // namespace heliest::can_io
+}  // namespace heliest::io

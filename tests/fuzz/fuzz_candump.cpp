@@ -11,7 +11,7 @@
 #include "can/candump_log.hpp"
 #include "fuzz_check.hpp"
 
-namespace io = heliest::can_io;
+namespace io = heliest::io;
 
 namespace {
 

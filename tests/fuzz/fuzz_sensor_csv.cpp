@@ -10,7 +10,7 @@
 #include "can/sensor_csv.hpp"
 #include "fuzz_check.hpp"
 
-namespace io = heliest::can_io;
+namespace io = heliest::io;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

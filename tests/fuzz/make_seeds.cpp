@@ -22,7 +22,7 @@
 #include "heliest/can/codec.hpp"
 
 namespace can = heliest::can;
-namespace io = heliest::can_io;
+namespace io = heliest::io;
 namespace fs = std::filesystem;
 
 namespace {
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   io::LogRecord r;
   std::string head, csv = std::string(io::kSensorCsvHeader) + "\n", est_1s, est_3s;
   std::map<std::uint32_t, int> per_id;
-  std::optional<can::LocalFrame> frame;
+  std::optional<io::LocalFrame> frame;
   std::uint64_t last_us = 0;
   std::size_t n = 0;
   double t0 = -1;
@@ -101,9 +101,9 @@ int main(int argc, char** argv) {
     } else if (const auto* m = std::get_if<can::GpsFix>(&d.message)) {
       rec.kind = heliest_fuzz::kGps;
       t = m->time_tag.seconds();
-      const can::Geodetic g{m->latitude, m->longitude, m->altitude};
+      const io::Geodetic g{m->latitude, m->longitude, m->altitude};
       if (!frame) frame.emplace(g);
-      const can::Ned ned = frame->to_ned(g);
+      const io::Ned ned = frame->to_ned(g);
       rec.field[0] = static_cast<float>(ned.north);
       rec.field[1] = static_cast<float>(ned.east);
       rec.field[2] = static_cast<float>(ned.down);

@@ -30,11 +30,11 @@ std::string capture(const ScenarioConfig& c) {
   return out.str();
 }
 
-std::vector<heliest::can_io::LogRecord> read(const std::string& log, std::uint64_t& malformed) {
+std::vector<heliest::io::LogRecord> read(const std::string& log, std::uint64_t& malformed) {
   std::istringstream in(log);
-  heliest::can_io::CandumpReader reader(in);
-  std::vector<heliest::can_io::LogRecord> v;
-  heliest::can_io::LogRecord r;
+  heliest::io::CandumpReader reader(in);
+  std::vector<heliest::io::LogRecord> v;
+  heliest::io::LogRecord r;
   while (reader.next(r)) v.push_back(r);
   malformed = reader.malformed_lines();
   return v;

@@ -9,6 +9,8 @@
 // that two decodes of the same frames compare byte for byte), or with --format sensor-csv the sensor
 // CSV that heliest-run --csv reads, and prints a summary to standard error: frames read, decoded,
 // rejected by reason, time-tag checks, malformed lines, kernel drops, error frames by class.
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -25,16 +27,15 @@
 #include "can/sensor_csv.hpp"
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
+#include "heliest/common/constants.hpp"
+#include "heliest/common/time.hpp"
 
 namespace {
 
 using namespace heliest;
 
 int usage(const char* why) {
-  std::cerr << "heliest-can: " << why << "\n"
-            << "usage: heliest-can decode --log FILE [--format messages|sensor-csv] [--out CSV]\n"
-            << "       heliest-can decode --can IFACE [--count N] [--idle-timeout SECONDS] [--format ...] [--out CSV]\n"
-            << "       heliest-can synth --seconds S --out FILE [--interface NAME]\n";
+  std::cerr << "heliest-can: " << why << " (heliest-can --help)\n";
   return 2;
 }
 
@@ -90,30 +91,30 @@ std::string csv_row(const can::AnyMessage& any) {
   return r.s;
 }
 
-int decode(std::unique_ptr<can_io::MessageSource> src, const std::string& name, long count,
+int decode(std::unique_ptr<io::MessageSource> src, const std::string& name, long count,
            bool sensor_csv, std::ostream& out) {
-  out << (sensor_csv ? std::string(can_io::kSensorCsvHeader) + "\n" : std::string(kColumns));
+  out << (sensor_csv ? std::string(io::kSensorCsvHeader) + "\n" : std::string(kColumns));
   int rc = 0;
-  can_io::Sample s;
+  io::Sample s;
   for (long n = 0; count < 0 || n < count;) {
-    const can_io::SourceStatus st = src->next(s);
-    if (st == can_io::SourceStatus::kSample) {
-      if (sensor_csv) can_io::write_sensor_csv_row(out, s.message);
+    const io::SourceStatus st = src->next(s);
+    if (st == io::SourceStatus::kSample) {
+      if (sensor_csv) io::write_sensor_csv_row(out, s.message);
       else out << csv_row(s.message) << '\n';
       ++n;
       continue;
     }
-    if (st == can_io::SourceStatus::kIdle && count >= 0) {
+    if (st == io::SourceStatus::kIdle && count >= 0) {
       std::cerr << "heliest-can: " << name << " went quiet after " << n << " of " << count << " messages\n";
       rc = 3;
-    } else if (st == can_io::SourceStatus::kFailed) {
+    } else if (st == io::SourceStatus::kFailed) {
       std::cerr << "heliest-can: " << name << ": " << src->error() << "\n";
       rc = 1;
     }
     break;
   }
   out.flush();
-  can_io::print_summary(std::cerr, "heliest-can: " + name, src->stats());
+  io::print_summary(std::cerr, "heliest-can: " + name, src->stats());
   return rc;
 }
 
@@ -125,17 +126,17 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
     std::cerr << "heliest-can: cannot write '" << path << "': " << std::strerror(errno) << "\n";
     return 1;
   }
-  can_io::CaptureWriter cap(out, iface);
+  io::CaptureWriter cap(out, iface);
   std::mt19937_64 rng(2024);
   std::normal_distribution<double> n(0, 1);
   const long steps = std::lround(seconds * 100);
   for (long k = 0; k < steps; ++k) {
     const double t = k * 0.01;
-    const can::TimeTag tt{can::TimeTag::from_seconds(100 + t).raw};
+    const can::TimeTag tt = can::TimeTag::from_us(100 * us_per_second + k * 10000);
     can::ImuIncrement imu;
     imu.time_tag = tt;
     imu.delta_theta[2] = 0.01 * 0.1 + 1e-5 * n(rng);
-    imu.delta_velocity[2] = -9.80665 * 0.01 + 1e-3 * n(rng);
+    imu.delta_velocity[2] = -g0 * 0.01 + 1e-3 * n(rng);
     cap.add(t, imu);
     if (k % 10 == 3) {
       can::CompassYaw y;
@@ -175,37 +176,35 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage("no command given");
-  const std::string cmd = argv[1];
-  std::string log, iface, out_path, interface = "can0";
+  std::string log, iface, out_path, interface = "can0", format = "messages";
   long count = -1;
-  double idle = 2.0, seconds = -1;
-  bool sensor_csv = false;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = value();
-    if (!v) return usage(("option " + a + " needs a value").c_str());
-    char* end = nullptr;
-    if (a == "--log") log = v;
-    else if (a == "--can") iface = v;
-    else if (a == "--out") out_path = v;
-    else if (a == "--interface") interface = v;
-    else if (a == "--count") count = std::strtol(v, &end, 10);
-    else if (a == "--idle-timeout") idle = std::strtod(v, &end);
-    else if (a == "--seconds") seconds = std::strtod(v, &end);
-    else if (a == "--format") {
-      if (std::string(v) != "messages" && std::string(v) != "sensor-csv") return usage("--format is messages or sensor-csv");
-      sensor_csv = std::string(v) == "sensor-csv";
-    }
-    else return usage(("unknown option " + a).c_str());
-    if (end && *end) return usage(("bad number for " + a + ": " + v).c_str());
+  double idle = 2.0, seconds = 0;
+  CLI::App app{"heliest-can: decode heliest's CAN frames (capture or live interface), write synthetic captures"};
+  app.name("heliest-can");
+  app.require_subcommand(1);
+  CLI::App* dec = app.add_subcommand("decode", "decode a capture or a live interface to CSV");
+  auto* in_log = dec->add_option("--log", log, "candump capture");
+  auto* in_can = dec->add_option("--can", iface, "live SocketCAN interface");
+  in_log->excludes(in_can);
+  dec->add_option("--format", format, "messages (one row per message) or sensor-csv (heliest-run --csv's input)")
+      ->capture_default_str()->check(CLI::IsMember({"messages", "sensor-csv"}));
+  dec->add_option("--out", out_path, "CSV (default: standard output)");
+  dec->add_option("--count", count, "live: stop after N messages");
+  dec->add_option("--idle-timeout", idle, "live: stop after S seconds without frames")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  CLI::App* syn = app.add_subcommand("synth", "write a deterministic synthetic capture");
+  syn->add_option("--seconds", seconds, "length, s")->required()->check(CLI::PositiveNumber);
+  syn->add_option("--out", out_path, "capture file")->required();
+  syn->add_option("--interface", interface, "interface name in the capture")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
   }
-  if (cmd == "synth") {
-    if (seconds <= 0 || out_path.empty()) return usage("synth needs --seconds S (> 0) and --out FILE");
-    return synth(seconds, out_path, interface);
-  }
-  if (cmd != "decode") return usage(("unknown command " + cmd).c_str());
+  if (*syn) return synth(seconds, out_path, interface);
   if (log.empty() == iface.empty()) return usage("decode needs exactly one of --log FILE or --can IFACE");
   std::ofstream file;
   if (!out_path.empty()) {
@@ -217,12 +216,12 @@ int main(int argc, char** argv) {
   }
   std::ostream& out = out_path.empty() ? std::cout : file;
   std::string why;
-  auto src = log.empty() ? can_io::open_interface(iface, static_cast<int>(idle * 1000), &why)
-                         : can_io::open_capture(log, &why);
+  auto src = log.empty() ? io::open_interface(iface, static_cast<int>(idle * 1000), &why)
+                         : io::open_capture(log, &why);
   if (!src) {
     std::cerr << "heliest-can: " << why << "\n";
     return 1;
   }
   if (!iface.empty()) std::cerr << "heliest-can: listening on " << iface << "\n";
-  return decode(std::move(src), log.empty() ? iface : log, count, sensor_csv, out);
+  return decode(std::move(src), log.empty() ? iface : log, count, format == "sensor-csv", out);
 }

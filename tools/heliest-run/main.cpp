@@ -1,23 +1,29 @@
 // heliest-run: the Estimator as a program. Reads sensor messages from a live SocketCAN interface, a
 // candump capture or a sensor CSV, runs the Estimator's fixed-rate loop on the message time tags
-// (one step per 3502 increment), writes the estimate as CSV and optionally publishes it as 3501.
+// (one step per 3502 increment, io::EstimatorLoop), writes the estimate as CSV (io/estimate_csv.hpp)
+// and optionally publishes it as 3501 at a rate taken from the IMU's own time stamps.
 // See README.md beside this file.
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
 #include <csignal>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
-#include "can/estimator_input.hpp"
+#include "can/candump_log.hpp"
+#include "can/local_frame.hpp"
 #include "can/message_source.hpp"
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
-#include "can/local_frame.hpp"
+#include "heliest/common/constants.hpp"
 #include "heliest/estimator/estimator.hpp"
+#include "io/estimate_csv.hpp"
+#include "io/estimator_loop.hpp"
+#include "io/origin.hpp"
 
 namespace {
 
@@ -26,21 +32,6 @@ using Est = Estimator<double>;
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
-
-int usage(const std::string& why) {
-  std::cerr << "heliest-run: " << why << "\n"
-            << "usage: heliest-run (--can IFACE | --log FILE | --csv FILE) [options]\n"
-            << "  --out FILE             estimate CSV (default: standard output)\n"
-            << "  --publish IFACE        send the estimate as 3501 frames\n"
-            << "  --publish-rate HZ      3501 rate (default 10)\n"
-            << "  --origin LAT,LON,ALT   NED origin, degrees and metres (default: the first GPS fix)\n"
-            << "  --idle-timeout S       live input: stop after S seconds without frames (default: never)\n";
-  return 2;
-}
-
-constexpr const char* kHeader =
-    "time_s,mode,roll_rad,pitch_rad,yaw_rad,gyro_bias_x_radps,gyro_bias_y_radps,gyro_bias_z_radps,"
-    "north_m,east_m,down_m,v_north_mps,v_east_mps,v_down_mps,flags\n";
 
 const char* mode_name(EstimatorMode m) {
   switch (m) {
@@ -51,48 +42,10 @@ const char* mode_name(EstimatorMode m) {
   return "?";
 }
 
-// %.17g: two runs on the same input compare byte for byte.
-void put(std::string& s, double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, ",%.17g", v);
-  s += b;
-}
-
-std::string estimate_row(const Estimate<double>& e) {
-  std::string s;
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6f,", static_cast<double>(e.time_us) * 1e-6);
-  s = b;
-  s += mode_name(e.mode);
-  for (double v : {e.euler.phi, e.euler.theta, e.euler.psi}) put(s, v);
-  for (int i = 0; i < 3; ++i) put(s, e.gyro_bias[i]);
-  for (int i = 0; i < 3; ++i) put(s, e.position[i]);
-  for (int i = 0; i < 3; ++i) put(s, e.velocity[i]);
-  s += "," + std::to_string(e.flags) + "\n";
-  return s;
-}
-
-bool parse_origin(const std::string& v, can::Geodetic& g) {
-  double lat, lon, alt;
-  char extra;
-  if (std::sscanf(v.c_str(), "%lf,%lf,%lf%c", &lat, &lon, &alt, &extra) != 3) return false;
-  if (!(std::abs(lat) <= 90) || !(std::abs(lon) <= 180) || !std::isfinite(alt)) return false;
-  g = {lat * can::kPi / 180, lon * can::kPi / 180, alt};
-  return true;
-}
-
-struct RunCounts {
-  std::uint64_t not_inputs = 0;      // 3500 / 3501 messages: not estimator inputs
-  std::uint64_t no_fix = 0;          // 4002 with fix quality 0
-  std::uint64_t before_zero = 0;     // time tags before 0 s: no microsecond clock for them
-  std::uint64_t published = 0, publish_failures = 0, publish_saturated = 0;
-  std::string last_publish_error;
-};
-
 // Live input takes the sensor block only (0x100-0x11F), not 3501 output, its own or another's.
-can_io::SocketOptions sensor_filter() {
-  can_io::SocketOptions o;
-  o.filters.assign(1, can_io::Filter{can::kHeliestCanIdBase, can::kSensorCanIdMask});
+io::SocketOptions sensor_filter() {
+  io::SocketOptions o;
+  o.filters.assign(1, io::Filter{can::kHeliestCanIdBase, can::kSensorCanIdMask});
   return o;
 }
 
@@ -114,147 +67,138 @@ void print_sensor(std::ostream& out, const char* name, const SensorStatus& s) {
       << ", recoveries " << s.recoveries << "\n";
 }
 
+struct Options {
+  std::string can_if, log, csv, out_path, publish_if, publish_log, origin_text;
+  double publish_rate = 10, idle_s = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string can_if, log, csv, out_path, publish_if;
-  double publish_rate = 10, idle_s = 0;
-  std::optional<can::Geodetic> origin;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) return usage("option " + a + " needs a value");
-    const std::string v = argv[++i];
-    auto number = [&](double& x) {
-      char* end = nullptr;
-      x = std::strtod(v.c_str(), &end);
-      return !v.empty() && !*end && std::isfinite(x);
-    };
-    if (a == "--can") can_if = v;
-    else if (a == "--log") log = v;
-    else if (a == "--csv") csv = v;
-    else if (a == "--out") out_path = v;
-    else if (a == "--publish") publish_if = v;
-    else if (a == "--publish-rate" && !number(publish_rate)) return usage("--publish-rate: '" + v + "' is not a number");
-    else if (a == "--idle-timeout" && !number(idle_s)) return usage("--idle-timeout: '" + v + "' is not a number");
-    else if (a == "--publish-rate" || a == "--idle-timeout") continue;
-    else if (a == "--origin") {
-      can::Geodetic g;
-      if (!parse_origin(v, g)) return usage("--origin wants LAT,LON,ALT in degrees and metres, got '" + v + "'");
-      origin = g;
-    } else {
-      return usage("unknown option " + a);
-    }
+  Options o;
+  CLI::App app{"heliest-run: the Estimator on live CAN, a candump capture or a sensor CSV; estimate CSV and 3501 out"};
+  app.name("heliest-run");
+  auto* in_can = app.add_option("--can", o.can_if, "live SocketCAN interface");
+  auto* in_log = app.add_option("--log", o.log, "candump capture");
+  auto* in_csv = app.add_option("--csv", o.csv, "sensor CSV");
+  in_can->excludes(in_log, in_csv);
+  in_log->excludes(in_csv);
+  app.add_option("--out", o.out_path, "estimate CSV (default: standard output)");
+  app.add_option("--publish", o.publish_if, "send the estimate as 3501 frames on this interface");
+  app.add_option("--publish-log", o.publish_log,
+                 "write the 3501 frames to a candump capture, stamped with the estimate's time");
+  app.add_option("--publish-rate", o.publish_rate, "3501 rate, Hz, on the IMU's time stamps")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--origin", o.origin_text, std::string("NED origin, ") + io::kOriginHelp +
+                                                " (default: the first GPS fix)");
+  app.add_option("--idle-timeout", o.idle_s, "live input: stop after S seconds without frames (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
   }
-  if (!can_if.empty() + !log.empty() + !csv.empty() != 1)
-    return usage("give exactly one input: --can IFACE, --log FILE or --csv FILE");
-  if (!(publish_rate > 0) || !(idle_s >= 0)) return usage("--publish-rate must be > 0 and --idle-timeout >= 0");
+  if (!o.can_if.empty() + !o.log.empty() + !o.csv.empty() != 1) {
+    std::cerr << "heliest-run: give exactly one input: --can IFACE, --log FILE or --csv FILE\n" << app.help();
+    return 2;
+  }
+  std::optional<io::Geodetic> origin;
+  if (!o.origin_text.empty()) {
+    const auto d = io::parse_origin_deg(o.origin_text);
+    if (!d) {
+      std::cerr << "heliest-run: --origin wants " << io::kOriginHelp << ", got '" << o.origin_text << "'\n";
+      return 2;
+    }
+    origin = io::Geodetic{(*d)[0] * deg, (*d)[1] * deg, (*d)[2]};
+  }
 
   std::string why;
-  const std::string input = !can_if.empty() ? can_if : !log.empty() ? log : csv;
+  const std::string input = !o.can_if.empty() ? o.can_if : !o.log.empty() ? o.log : o.csv;
   constexpr int kPollMs = 200;  // live input: how often a stop request is looked at
-  std::unique_ptr<can_io::MessageSource> src =
-      !can_if.empty() ? can_io::open_interface(can_if, kPollMs, &why, sensor_filter())
-      : !log.empty()  ? can_io::open_capture(log, &why)
-                      : can_io::open_sensor_csv(csv, &why);
+  std::unique_ptr<io::MessageSource> src =
+      !o.can_if.empty() ? io::open_interface(o.can_if, kPollMs, &why, sensor_filter())
+      : !o.log.empty()  ? io::open_capture(o.log, &why)
+                        : io::open_sensor_csv(o.csv, &why);
   if (!src) {
     std::cerr << "heliest-run: " << why << "\n";
     return 1;
   }
-  can_io::CanSocket publisher;
-  if (!publish_if.empty()) {
-    const can_io::Status st = publisher.open(publish_if, can_io::SocketOptions::send_only());
+  io::CanSocket publisher;
+  if (!o.publish_if.empty()) {
+    const io::Status st = publisher.open(o.publish_if, io::SocketOptions::send_only());
     if (!st.ok) {
       std::cerr << "heliest-run: --publish: " << st.message << "\n";
       return 1;
     }
   }
   std::ofstream file;
-  if (!out_path.empty()) {
-    file.open(out_path);
+  if (!o.out_path.empty()) {
+    file.open(o.out_path);
     if (!file) {
-      std::cerr << "heliest-run: cannot write '" << out_path << "': " << std::strerror(errno) << "\n";
+      std::cerr << "heliest-run: cannot write '" << o.out_path << "': " << std::strerror(errno) << "\n";
       return 1;
     }
   }
-  std::ostream& out = out_path.empty() ? std::cout : file;
+  std::ostream& out = o.out_path.empty() ? std::cout : file;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  if (!can_if.empty()) std::cerr << "heliest-run: listening on " << can_if << "\n";
+  if (!o.can_if.empty()) std::cerr << "heliest-run: listening on " << o.can_if << "\n";
 
   Est est;
-  std::optional<can::LocalFrame> frame;
-  if (origin) frame.emplace(*origin);
-  RunCounts counts;
-  const auto publish_every = static_cast<std::uint64_t>(std::max(1.0, std::round(100.0 / publish_rate)));
-  out << kHeader;
+  std::ofstream publish_file;
+  std::optional<io::CandumpWriter> publish_log;
+  if (!o.publish_log.empty()) {
+    publish_file.open(o.publish_log);
+    if (!publish_file) {
+      std::cerr << "heliest-run: cannot write '" << o.publish_log << "': " << std::strerror(errno) << "\n";
+      return 1;
+    }
+    publish_log.emplace(publish_file, 6);
+  }
+  io::EstimatorLoop<Est>::Send send;
+  if (publisher.is_open() || publish_log)
+    send = [&](const can::Frame& f, TimeUs t) {
+      if (publish_log) publish_log->write(t * 1000, o.publish_if.empty() ? "can0" : o.publish_if, f);
+      return publisher.is_open() ? publisher.send(f, 20) : io::Status{};
+    };
+  io::EstimatorLoop<Est> loop(est, origin, &out, send, o.publish_rate);
+  out << io::estimate_csv_header();
 
   int rc = 0;
   double idle = 0;
-  can_io::Sample s;
+  io::Sample s;
   while (!g_stop) {
-    const can_io::SourceStatus st = src->next(s);
-    if (st == can_io::SourceStatus::kEnd) break;
-    if (st == can_io::SourceStatus::kFailed) {
+    const io::SourceStatus st = src->next(s);
+    if (st == io::SourceStatus::kEnd) break;
+    if (st == io::SourceStatus::kFailed) {
       std::cerr << "heliest-run: " << input << ": " << src->error() << "\n";
       rc = 1;
       break;
     }
-    if (st == can_io::SourceStatus::kIdle) {
+    if (st == io::SourceStatus::kIdle) {
       idle += kPollMs * 1e-3;
-      if (idle_s > 0 && idle >= idle_s) break;
+      if (o.idle_s > 0 && idle >= o.idle_s) break;
       continue;
     }
     idle = 0;
-    if (s.time_s < 0) {
-      ++counts.before_zero;
-      continue;
-    }
-    const auto t_us = static_cast<std::uint64_t>(std::llround(s.time_s * 1e6));
-    const can_io::InputKind kind = can_io::push_message(est, s.message, t_us, frame);
-    if (kind == can_io::InputKind::kNoFix) ++counts.no_fix;
-    if (kind == can_io::InputKind::kNotInput) ++counts.not_inputs;
-    if (kind == can_io::InputKind::kImu) {
-      const Estimate<double>& e = est.step();  // the fixed-rate loop: one step per increment
-      out << estimate_row(e);
-      if (publisher.is_open() && e.steps % publish_every == 0 && frame &&
-          e.mode == EstimatorMode::navigating) {
-        const can::Geodetic g = frame->to_geodetic({e.position[0], e.position[1], e.position[2]});
-        can::NavSolution nav;
-        nav.time_tag.raw = can::TimeTag::from_seconds(static_cast<double>(e.time_us) * 1e-6).raw;
-        nav.latitude = g.latitude;
-        nav.longitude = g.longitude;
-        nav.altitude = g.altitude;
-        nav.velocity_north = e.velocity[0];
-        nav.velocity_east = e.velocity[1];
-        nav.velocity_up = -e.velocity[2];
-        nav.roll = e.euler.phi;
-        nav.pitch = e.euler.theta;
-        nav.heading = e.euler.psi;
-        can::Frame f;
-        const can::EncodeStatus es = can::encode(nav, f);
-        if (es == can::EncodeStatus::kSaturated) ++counts.publish_saturated;
-        const can_io::Status ps = es == can::EncodeStatus::kNotFinite
-                                      ? can_io::Status{false, 0, "estimate is not finite"}
-                                      : publisher.send(f, 20);
-        if (ps.ok) {
-          ++counts.published;
-        } else {
-          ++counts.publish_failures;
-          counts.last_publish_error = ps.message;
-        }
-      }
-    }
+    loop.feed(s);
   }
   out.flush();
 
-  const can_io::SourceStats& ss = src->stats();
+  const io::SourceStats& ss = src->stats();
   const Estimate<double>& e = est.estimate();
-  can_io::print_summary(std::cerr, "heliest-run: " + input, ss);
+  const io::InputCounts& in = loop.input().counts();
+  const io::PublishCounts& pub = loop.publish_counts();
+  io::print_summary(std::cerr, "heliest-run: " + input, ss);
   std::cerr << "heliest-run: estimator: steps " << e.steps << ", mode " << mode_name(e.mode)
             << ", IMU gaps bridged " << e.imu_gaps << ", re-initialisations " << e.reinitialisations
             << ", covariance repairs " << e.covariance_repairs << ", attitude resets " << e.attitude_resets
             << ", translation resets " << e.translation_resets << ", flags 0x" << std::hex << e.flags << std::dec
             << "\n";
+  std::cerr << "heliest-run: IMU interval from its time tags " << loop.input().imu_period_us() << " us\n";
   print_sensor(std::cerr, "imu", e.imu);
   print_sensor(std::cerr, "inclinometers", e.inclinometer);
   print_sensor(std::cerr, "compass", e.compass);
@@ -264,12 +208,13 @@ int main(int argc, char** argv) {
                                             e.compass.dropped + e.gps.dropped
             << " (lost increments " << ss.time.missing_increments << ", estimator rings full "
             << e.imu.dropped + e.inclinometer.dropped + e.compass.dropped + e.gps.dropped << ")\n";
-  std::cerr << "heliest-run: not estimator inputs " << counts.not_inputs << ", GPS without a fix " << counts.no_fix
-            << ", time tags before 0 s " << counts.before_zero << "\n";
-  if (publisher.is_open()) {
-    std::cerr << "heliest-run: published 3501 frames " << counts.published << " on " << publish_if
-              << ", failures " << counts.publish_failures << ", saturated " << counts.publish_saturated << "\n";
-    if (counts.publish_failures) std::cerr << "heliest-run: last publish error: " << counts.last_publish_error << "\n";
+  std::cerr << "heliest-run: not estimator inputs " << in.not_inputs << ", GPS without a fix " << in.no_fix
+            << ", time tags before 0 s " << loop.before_zero() << "\n";
+  if (send) {
+    std::cerr << "heliest-run: published 3501 frames " << pub.published << " on "
+              << (publisher.is_open() ? o.publish_if : o.publish_log)
+              << ", failures " << pub.failures << ", saturated " << pub.saturated << "\n";
+    if (pub.failures) std::cerr << "heliest-run: last publish error: " << pub.last_error << "\n";
   }
   if (rc == 0 && e.imu.received == 0) {
     std::cerr << "heliest-run: " << input << " holds no usable 3502 increments (the Estimator's base "

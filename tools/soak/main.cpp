@@ -1,12 +1,13 @@
 // heliest-soak: the whole input path for many simulated hours, as fast as the machine goes. The
 // simulator flies the A109 (truth feedback) round the guidance's square of hover and cruise legs; every sensor sample is written as a C-MIGITS-style
-// frame into a candump line (heliest-sim --capture's encoder), the line is parsed back, the frame
-// decoded, its time tag checked, and the sample handed to a heliest::Estimator<double> exactly as
-// heliest-run does. Optionally lines are dropped or corrupted on the way (a lossy bus).
+// frame into a candump line (heliest-sim --capture's encoder) on an in-memory bus, and the bus is
+// read by the very code heliest-run runs: io::open_capture_stream (the capture source: candump
+// parsing, decoding, time-tag checks) and io::EstimatorLoop (message -> sample, Estimator step,
+// estimate CSV with --csv). Optionally lines are dropped or corrupted on the way (a lossy bus).
 //
 // Checked, with a non-zero exit and a message naming what failed:
 // - counters: lines written = lines read + dropped; lines read = records + malformed; records =
-//   decoded + rejected; for each sensor, samples pushed = the outcomes the Estimator counts (plus
+//   decoded + rejected (frames the source read); for each sensor, samples pushed = the outcomes the Estimator counts (plus
 //   at most a ring's worth still queued);
 // - errors bounded: in every hour (--window) after the first, the filter's attitude, position and velocity
 //   errors stay within 5 sigma of its own covariance in all but 1 % of the checks, except while the
@@ -16,6 +17,8 @@
 // The summary is printed and, with --json, written for tools/make-report (docs/results.md).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -23,30 +26,32 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "can/candump_log.hpp"
-#include "can/estimator_input.hpp"
 #include "can/local_frame.hpp"
+#include "can/message_source.hpp"
 #include "heliest/can/codec.hpp"
-#include "heliest/can/time_tags.hpp"
+#include "heliest/common/constants.hpp"
 #include "heliest/estimator/estimator.hpp"
+#include "io/estimate_csv.hpp"
+#include "io/estimator_loop.hpp"
 #include "heliest_sim/capture.hpp"
 #include "heliest_sim/estimator_observer.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
 
 namespace can = heliest::can;
-namespace io = heliest::can_io;
+namespace io = heliest::io;
 namespace hs = heliest_sim;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kRadToDeg = 1.0 / heliest::deg;
 const double kOriginDeg[3] = {34.0205, -118.2856, 60.0};
 
 // Hard bounds on the filter's errors in any window, isolations included (deg, m): an order of
@@ -102,51 +107,39 @@ struct Options {
   std::uint64_t seed = 1;
   double drop = 0, corrupt = 0;
   double window = 3600;  // s: the statistics' window ("hour" in the output)
-  std::string json;
+  std::string json, csv;
 };
 
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--help") return false;
-    if (i + 1 >= argc) {
-      std::cerr << "heliest-soak: " << k << " needs a value\n";
-      return false;
-    }
-    const std::string v = argv[++i];
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    const bool number = end && *end == '\0' && !v.empty() && std::isfinite(x);
-    if (k == "--json") {
-      o.json = v;
-      continue;
-    }
-    if (!number) {
-      std::cerr << "heliest-soak: " << k << ": '" << v << "' is not a number\n";
-      return false;
-    }
-    if (k == "--hours" && x > 0) o.hours = x;
-    else if (k == "--seed" && x >= 0) o.seed = static_cast<std::uint64_t>(x);
-    else if (k == "--drop-rate" && x >= 0 && x < 1) o.drop = x;
-    else if (k == "--corrupt-rate" && x >= 0 && x < 1) o.corrupt = x;
-    else if (k == "--window" && x >= 60) o.window = x;
-    else {
-      std::cerr << "heliest-soak: unknown option or value out of range: " << k << " " << v << "\n";
-      return false;
-    }
+// 0: parsed; otherwise the exit status (0 after --help).
+int parse(int argc, char** argv, Options& o) {
+  CLI::App app{"heliest-soak: a long accelerated flight through capture, decoding and estimation"};
+  app.name("heliest-soak");
+  app.add_option("--hours", o.hours, "simulated hours")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", o.seed, "random seed")->capture_default_str();
+  app.add_option("--drop-rate", o.drop, "probability that a line is lost")->check(CLI::Range(0.0, 0.999999));
+  app.add_option("--corrupt-rate", o.corrupt, "probability that a line has a bit flipped")
+      ->check(CLI::Range(0.0, 0.999999));
+  app.add_option("--window", o.window, "statistics window, s (the \"hour\")")->capture_default_str()
+      ->check(CLI::Range(60.0, 1e12));
+  app.add_option("--json", o.json, "write the summary for tools/make-report");
+  app.add_option("--csv", o.csv, "write every estimate (the estimate CSV schema; large)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    app.exit(e);
+    return -1;
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
   }
-  return true;
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options opt;
-  if (!parse(argc, argv, opt)) {
-    std::cerr << "usage: heliest-soak [--hours H (24)] [--seed N (1)] [--drop-rate P] [--corrupt-rate P] "
-                 "[--window S (3600)] [--json FILE]\n";
-    return 2;
-  }
+  if (const int rc = parse(argc, argv, opt); rc != 0) return rc < 0 ? 0 : rc;
 
   const hs::Model model(hs::a109());
   hs::ScenarioConfig sc;
@@ -162,26 +155,22 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::stringstream wire;
+  std::stringstream wire, bus;  // the recorder's lines; the lines that survive the lossy bus
   hs::CaptureRecorder recorder(wire, "can0", kOriginDeg);
-  std::optional<can::LocalFrame> frame(can::Geodetic{kOriginDeg[0] / kRadToDeg, kOriginDeg[1] / kRadToDeg, kOriginDeg[2]});
   heliest::Estimator<double> est(hs::estimator_config(sc.sensors));
-  can::TimeTagMonitor tags;
-  can::ErrorCounts decode;
+  std::ofstream csv;
+  if (!opt.csv.empty()) {
+    csv.open(opt.csv);
+    csv << io::estimate_csv_header();
+  }
+  // heliest-run's path: the capture source over the in-memory bus, then the loop.
+  const std::unique_ptr<io::MessageSource> source = io::open_capture_stream(bus);
+  io::EstimatorLoop<heliest::Estimator<double>> loop(
+      est, io::Geodetic{kOriginDeg[0] * heliest::deg, kOriginDeg[1] * heliest::deg, kOriginDeg[2]},
+      opt.csv.empty() ? nullptr : &csv);
   Loss loss{opt.seed ^ 0xD1B54A32D192ED03ULL};
-  std::uint64_t lines_read = 0, records = 0, malformed = 0, dropped = 0, corrupted = 0, time_rejected = 0;
-  std::uint64_t pushed[4] = {0, 0, 0, 0};
+  std::uint64_t dropped = 0, corrupted = 0;
   std::string line;
-
-  auto consume = [&](const can::AnyMessage& m, double t) {
-    const io::InputKind kind = io::push_message(est, m, static_cast<std::uint64_t>(std::llround(t * 1e6)), frame);
-    if (kind == io::InputKind::kImu) {
-      ++pushed[0];
-      est.step();
-    } else if (kind == io::InputKind::kAiding) {
-      ++pushed[std::holds_alternative<can::Inclinometers>(m) ? 1 : std::holds_alternative<can::CompassYaw>(m) ? 2 : 3];
-    }
-  };
 
   hs::ScenarioRunner runner(model, sc);
   runner.on_sample([&](const hs::SensorSample& sample) {
@@ -197,25 +186,14 @@ int main(int argc, char** argv) {
         line[31 + static_cast<std::size_t>(loss.uniform() * static_cast<double>(line.size() - 32))] ^= 0x01;
         ++corrupted;
       }
-      ++lines_read;
-      io::LogRecord r;
-      if (io::parse_candump_line(line, r) != io::LineKind::kRecord) {
-        ++malformed;
-        continue;
-      }
-      ++records;
-      const can::Decoded d = can::decode_counted(r.frame, decode);
-      if (d.error != can::DecodeError::kOk) continue;
-      double t = 0;
-      const can::TimeCheck c = tags.check(d.message, &t);
-      if (c == can::TimeCheck::kBackwards || c == can::TimeCheck::kRepeated) {
-        ++time_rejected;
-        continue;
-      }
-      consume(d.message, t);
+      bus << line << '\n';
     }
     wire.clear();
     wire.str(std::string());
+    io::Sample s;
+    while (source->next(s) == io::SourceStatus::kSample) loop.feed(s);
+    bus.clear();  // at its end for now: the next sample's lines follow
+    bus.str(std::string());
   });
 
   std::vector<Hour> hours(static_cast<std::size_t>(std::ceil(sc.duration / opt.window)));
@@ -260,12 +238,23 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> failures;
   if (!sum.ok) failures.push_back("the simulation stopped: " + sum.message);
+  const io::SourceStats& ss = source->stats();
+  const can::ErrorCounts& decode = ss.decode;
+  const std::uint64_t lines_read = ss.lines, malformed = ss.malformed_lines, records = ss.frames_read;
+  const std::uint64_t time_rejected = ss.time.backwards + ss.time.repeated;
+  const io::InputCounts& in = loop.input().counts();
+  const std::uint64_t pushed[4] = {in.imu, in.inclinometer, in.compass, in.gps};
   const std::uint64_t written = recorder.frames();
   if (written != lines_read + dropped)
     failures.push_back("lines written " + std::to_string(written) + " != read " + std::to_string(lines_read) +
                        " + dropped " + std::to_string(dropped));
   if (lines_read != records + malformed) failures.push_back("lines read != records + malformed");
-  if (records != decode.decoded() + decode.rejected()) failures.push_back("records != decoded + rejected");
+  if (records != decode.decoded() + decode.rejected() + ss.foreign_frames + ss.error_frames.frames)
+    failures.push_back("records != decoded + rejected");
+  if (decode.decoded() != ss.time.accepted + time_rejected)
+    failures.push_back("decoded != time tags accepted + rejected");
+  if (ss.time.accepted != in.imu + in.inclinometer + in.compass + in.gps + in.no_fix + in.not_inputs + loop.before_zero())
+    failures.push_back("time tags accepted != samples pushed + not pushed");
   const heliest::SensorStatus* st[4] = {&e.imu, &e.inclinometer, &e.compass, &e.gps};
   const char* names[4] = {"imu", "inclinometers", "compass", "gps"};
   for (int i = 0; i < 4; ++i) {
@@ -298,7 +287,7 @@ int main(int argc, char** argv) {
      << ", \"lines_corrupted\": " << corrupted << ", \"lines_read\": " << lines_read << ", \"malformed\": "
      << malformed << ", \"records\": " << records << ", \"decoded\": " << decode.decoded() << ", \"rejected\": "
      << decode.rejected() << ", \"time_tag_rejected\": " << time_rejected << ", \"increments_lost\": "
-     << tags.stats().missing_increments << ",\n  \"estimator\": {\"steps\": " << e.steps << ", \"imu_gaps\": "
+     << ss.time.missing_increments << ",\n  \"estimator\": {\"steps\": " << e.steps << ", \"imu_gaps\": "
      << e.imu_gaps << ", \"reinitialisations\": " << e.reinitialisations << ", \"flags\": " << e.flags;
   for (int i = 0; i < 4; ++i)
     js << ", \"" << names[i] << "\": {\"received\": " << st[i]->received << ", \"fused\": " << st[i]->fused

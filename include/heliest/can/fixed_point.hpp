@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <limits>
 
+#include "heliest/common/constants.hpp"
+#include "heliest/common/time.hpp"
+
 namespace heliest::can {
 
 // Exact powers of two as constants (std::ldexp is not constexpr in C++17).
@@ -15,8 +18,6 @@ constexpr double pow2(int e) {
   for (; e < 0; ++e) r *= 0.5;
   return r;
 }
-
-inline constexpr double kPi = 3.14159265358979323846;
 
 namespace detail {
 // 2^e for e in [-128, 127] by table lookup: the scale factors are chosen at run time by field, and
@@ -51,8 +52,8 @@ inline double from_f32(std::int32_t raw, int s) { return static_cast<double>(raw
 // Angles on a circle (heading, roll, longitude) are wrapped into [-pi, pi) instead of saturated:
 // 3.5 rad of heading is -2.78 rad, not pi. F@0 semicircles, returned as a raw count.
 inline std::int32_t angle_to_f32_semicircles(double radians) {
-  const double wrapped = std::remainder(radians, 2.0 * kPi);  // [-pi, pi]
-  const long long r = std::llround(wrapped / kPi * detail::scale(31));
+  const double wrapped = std::remainder(radians, 2.0 * heliest::pi);  // [-pi, pi]
+  const long long r = std::llround(wrapped / heliest::pi * detail::scale(31));
   if (r >= (1LL << 31)) return std::numeric_limits<std::int32_t>::min();  // +pi is -pi
   if (r < -(1LL << 31)) return std::numeric_limits<std::int32_t>::min();
   return static_cast<std::int32_t>(r);
@@ -60,10 +61,10 @@ inline std::int32_t angle_to_f32_semicircles(double radians) {
 
 // Non-circular angles in semicircles (latitude, pitch, angle increments): saturate.
 inline Fixed<std::int32_t> radians_to_f32_semicircles(double radians, int s) {
-  return to_f32(radians / kPi, s);
+  return to_f32(radians / heliest::pi, s);
 }
 
-inline double f32_semicircles_to_radians(std::int32_t raw, int s) { return from_f32(raw, s) * kPi; }
+inline double f32_semicircles_to_radians(std::int32_t raw, int s) { return from_f32(raw, s) * heliest::pi; }
 
 // DF@S, value -> raw. Scaling by a power of two is exact, so only the rounding loses anything.
 inline Fixed<std::int64_t> to_df64(double value, int s) {
@@ -88,6 +89,27 @@ struct TimeTag {
   double seconds() const { return from_df64(raw, kScale); }
   // Nearest count to s, saturated at +-2^20 s. s must be finite.
   static Fixed<std::int64_t> from_seconds(double s) { return to_df64(s, kScale); }
+
+  // The nearest microsecond (ties up), in integers: whole seconds and the fraction apart, so that
+  // nothing overflows (the fraction times 10^6 stays below 2^63) and no double is involved.
+  constexpr TimeUs to_us() const {
+    constexpr int kFracBits = 63 - kScale;  // 43
+    const std::int64_t whole = raw >> kFracBits;  // floor, also for negative tags
+    const auto frac = static_cast<std::uint64_t>(raw & ((std::int64_t{1} << kFracBits) - 1));
+    const auto us = (frac * 1000000u + (std::uint64_t{1} << (kFracBits - 1))) >> kFracBits;
+    return whole * us_per_second + static_cast<TimeUs>(us);
+  }
+  // The nearest count to t microseconds (ties up; a microsecond is not a whole number of counts).
+  // |t| below 2^20 s. to_us(from_us(t)) == t.
+  static constexpr TimeTag from_us(TimeUs t) {
+    constexpr int kFracBits = 63 - kScale;
+    const TimeUs whole = t >= 0 ? t / us_per_second : -((-t + us_per_second - 1) / us_per_second);  // floor
+    const auto rem = static_cast<std::uint64_t>(t - whole * us_per_second);                          // [0, 10^6)
+    const auto frac = ((rem << kFracBits) + 500000u) / 1000000u;
+    TimeTag tag;
+    tag.raw = whole * (std::int64_t{1} << kFracBits) + static_cast<std::int64_t>(frac);
+    return tag;
+  }
   friend bool operator==(TimeTag a, TimeTag b) { return a.raw == b.raw; }
   friend bool operator!=(TimeTag a, TimeTag b) { return a.raw != b.raw; }
 };

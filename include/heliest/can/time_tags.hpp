@@ -1,12 +1,14 @@
 #pragma once
-// Checks message time tags as a stream arrives: a tag going backwards or repeating is rejected,
-// a gap in the 100 Hz increments is counted with the number of increments lost, and the weekly
-// rollover of GPS time of week is unwrapped so that time keeps increasing.
+// Checks message time tags as a stream arrives: a tag going backwards or repeating is rejected, a
+// gap in the 3502 increments is counted with the number of increments lost, and the weekly rollover
+// of GPS time of week is unwrapped so that time keeps increasing. All in integer microseconds
+// (heliest::TimeUs) from the decoded tag onward: TimeTag::to_us, then integer arithmetic only.
 #include <array>
 #include <cstdint>
 #include <variant>
 
 #include "heliest/can/codec.hpp"
+#include "heliest/common/time.hpp"
 
 namespace heliest::can {
 
@@ -28,24 +30,29 @@ struct TimeTagStats {
 
 class TimeTagMonitor {
  public:
-  static constexpr double kWeek = 604800.0;  // s: GPS time of week starts again at 0
+  static constexpr TimeUs kWeek = 604800 * us_per_second;  // GPS time of week starts again at 0
+  static constexpr TimeUs kHour = 3600 * us_per_second;
 
-  // increment_period: the 3502 output interval (0.01 s at 100 Hz).
-  explicit TimeTagMonitor(double increment_period = 0.01) : period_(increment_period) {}
+  // increment_period_us: the 3502 output interval (10000 us at 100 Hz). 0 (the default): learnt
+  // from the stream as the shortest interval between accepted increments, so that any IMU rate
+  // works; no gap is counted before two increments have set it.
+  explicit constexpr TimeTagMonitor(TimeUs increment_period_us = 0) : period_us_(increment_period_us) {}
 
-  // Checks message m (one of AnyMessage's types); *seconds receives its unwrapped time tag.
+  // Checks message m (one of AnyMessage's types); *time_us receives its unwrapped time tag.
   template <class M>
-  TimeCheck check(const M& m, double* seconds = nullptr) {
-    return check_kind(index_of<M>(), std::is_same_v<M, ImuIncrement>, m.time_tag, seconds);
+  TimeCheck check(const M& m, TimeUs* time_us = nullptr) {
+    return check_kind(index_of<M>(), std::is_same_v<M, ImuIncrement>, m.time_tag, time_us);
   }
-  TimeCheck check(const AnyMessage& any, double* seconds = nullptr) {
+  TimeCheck check(const AnyMessage& any, TimeUs* time_us = nullptr) {
     return std::visit([&](const auto& m) {
       if constexpr (std::is_same_v<std::decay_t<decltype(m)>, std::monostate>) return TimeCheck::kBackwards;
-      else return check(m, seconds);
+      else return check(m, time_us);
     }, any);
   }
 
   const TimeTagStats& stats() const { return stats_; }
+  // The 3502 interval in use (given or learnt); 0 while unknown.
+  TimeUs increment_period_us() const { return period_us_; }
 
  private:
   template <class M>
@@ -53,11 +60,12 @@ class TimeTagMonitor {
     return AnyMessage(M{}).index();
   }
 
-  TimeCheck check_kind(std::size_t kind, bool increments, TimeTag tag, double* seconds) {
+  TimeCheck check_kind(std::size_t kind, bool increments, TimeTag tag, TimeUs* time_us) {
     Last& last = last_[kind];
-    double t = tag.seconds() + last.week_offset;
+    const TimeUs tow = tag.to_us();
+    TimeUs t = tow + last.week_offset;
     // Late in the week and now early in it: the time of week rolled over, not time going back.
-    if (last.seen && last.t - last.week_offset > kWeek - 3600 && tag.seconds() < 3600) {
+    if (last.seen && last.t - last.week_offset > kWeek - kHour && tow < kHour) {
       last.week_offset += kWeek;
       t += kWeek;
       ++stats_.week_rollovers;
@@ -65,24 +73,30 @@ class TimeTagMonitor {
     if (last.seen && t < last.t) return ++stats_.backwards, TimeCheck::kBackwards;
     if (last.seen && t == last.t) return ++stats_.repeated, TimeCheck::kRepeated;
     TimeCheck result = TimeCheck::kOk;
-    if (increments && last.seen && t - last.t > 1.5 * period_) {
-      ++stats_.gaps;
-      stats_.missing_increments += static_cast<std::uint64_t>((t - last.t) / period_ + 0.5) - 1;
-      result = TimeCheck::kGap;
+    if (increments && last.seen) {
+      const TimeUs dt = t - last.t;
+      if (learning_ && (period_us_ == 0 || dt < period_us_)) period_us_ = dt;
+      // More than 1.5 intervals: round(dt / period) - 1 increments are missing.
+      if (period_us_ > 0 && 2 * dt > 3 * period_us_) {
+        ++stats_.gaps;
+        stats_.missing_increments += static_cast<std::uint64_t>((dt + period_us_ / 2) / period_us_ - 1);
+        result = TimeCheck::kGap;
+      }
     }
     last.t = t;
     last.seen = true;
     ++stats_.accepted;
-    if (seconds) *seconds = t;
+    if (time_us) *time_us = t;
     return result;
   }
 
   struct Last {
-    double t = 0;
-    double week_offset = 0;
+    TimeUs t = 0;
+    TimeUs week_offset = 0;
     bool seen = false;
   };
-  double period_;
+  TimeUs period_us_;
+  bool learning_ = period_us_ == 0;
   std::array<Last, std::variant_size_v<AnyMessage>> last_{};
   TimeTagStats stats_;
 };

@@ -37,7 +37,7 @@ struct CompassSample {
 };
 
 /// GPS position fix in the local north-east-down frame (m) about the estimator's origin; see
-/// heliest::can::LocalFrame (src/can/local_frame.hpp, GeographicLib) to convert latitude, longitude
+/// heliest::io::LocalFrame (src/can/local_frame.hpp, GeographicLib) to convert latitude, longitude
 /// and altitude.
 template <typename Scalar>
 struct GpsSample {

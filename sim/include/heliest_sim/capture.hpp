@@ -24,8 +24,8 @@ class CaptureRecorder {
   std::size_t refused() const { return writer_.refused(); }
 
  private:
-  heliest::can_io::CaptureWriter writer_;
-  heliest::can::LocalFrame frame_;
+  heliest::io::CaptureWriter writer_;
+  heliest::io::LocalFrame frame_;
 };
 
 }  // namespace heliest_sim

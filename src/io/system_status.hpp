@@ -1,5 +1,5 @@
 #pragma once
-// heliest's estimator status as a 3500 system status message: the C-MIGITS fields from the
+// Estimate -> 3500: heliest's estimator status as a system status message: the C-MIGITS fields from the
 // Estimate (mode, measurement counts, expected errors from the covariance) and heliest's health in
 // the validity word's spare bits 7-15 (messages.hpp, docs/can-frames.md).
 
@@ -9,11 +9,12 @@
 #include "heliest/can/messages.hpp"
 #include "heliest/estimator/estimate.hpp"
 
-namespace heliest::can {
+namespace heliest::io {
 
 /// The C-MIGITS mode for an estimator mode: aligning attitude = initialization, attitude running
 /// without position = fine alignment, both filters = air navigation.
 constexpr std::uint16_t nav_mode(EstimatorMode m) {
+  using can::NavMode;
   switch (m) {
     case EstimatorMode::waiting_for_attitude: return static_cast<std::uint16_t>(NavMode::kInitialization);
     case EstimatorMode::waiting_for_position: return static_cast<std::uint16_t>(NavMode::kFineAlign);
@@ -22,14 +23,17 @@ constexpr std::uint16_t nav_mode(EstimatorMode m) {
   return 0;
 }
 
-constexpr SensorHealthCode health_code(SensorHealth h) { return static_cast<SensorHealthCode>(static_cast<std::uint16_t>(h)); }
+constexpr can::SensorHealthCode health_code(SensorHealth h) {
+  return static_cast<can::SensorHealthCode>(static_cast<std::uint16_t>(h));
+}
 
-/// The 3500 for an estimate. time_tag is the estimate's time on the sender's clock; svs the GPS
+/// The 3500 for an estimate, tagged with the estimate's time (the sensors' clock); svs the GPS
 /// receiver's satellites (the estimator does not know them).
 template <typename Scalar>
-SystemStatus system_status(const Estimate<Scalar>& e, TimeTag time_tag, std::uint16_t svs = 0) {
+can::SystemStatus system_status(const Estimate<Scalar>& e, std::uint16_t svs = 0) {
+  using namespace can;
   SystemStatus s;
-  s.time_tag = time_tag;
+  s.time_tag = TimeTag::from_us(static_cast<TimeUs>(e.time_us));
   s.mode = nav_mode(e.mode);
   s.svs_tracked = svs;
   s.position_measurements = static_cast<std::uint16_t>(e.gps.fused);  // modulo 2^16
@@ -56,4 +60,4 @@ SystemStatus system_status(const Estimate<Scalar>& e, TimeTag time_tag, std::uin
   return s;
 }
 
-}  // namespace heliest::can
+}  // namespace heliest::io
