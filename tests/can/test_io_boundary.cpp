@@ -208,8 +208,11 @@ TEST(EstimateCsv, OneSchemaWithUnitsAndRowsThatParseBack) {
   const auto names = split(header);
   ASSERT_EQ(names.size(), 34U);
   EXPECT_EQ(names[0], "time[s]");
-  for (const std::string& n : names)  // every column has a unit, but the two integer codes
-    if (n != "mode" && n != "flags" && n.size() != 2) EXPECT_NE(n.find('['), std::string::npos) << n;
+  for (const std::string& n : names) {  // every column has a unit, but the integer codes and q1..q4
+    if (n != "mode" && n != "flags" && n.size() != 2) {
+      EXPECT_NE(n.find('['), std::string::npos) << n;
+    }
+  }
 
   Estimate<double> e;
   e.time_us = 4000000123;
