@@ -69,6 +69,7 @@ endif()
 if(TARGET heliest-can AND TARGET heliest-run)
   heliest_add_test(heliest_can_run_tests SOURCES test_heliest_run.cpp LABELS can)
   target_compile_definitions(heliest_can_run_tests PRIVATE
-    HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>" HELIEST_CAN_BIN="$<TARGET_FILE:heliest-can>")
+    HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>" HELIEST_CAN_BIN="$<TARGET_FILE:heliest-can>"
+    HELIEST_REPLAY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/replay")
   add_dependencies(heliest_can_run_tests heliest-run heliest-can)
 endif()

@@ -1,5 +1,8 @@
 // heliest-run end to end on files: a capture and its sensor CSV give byte-identical estimates, the
-// estimate follows the synthetic truth, and unusable input gets a message and a non-zero exit.
+// estimate follows the synthetic truth, unusable input gets a message and a non-zero exit, and the
+// replay (the change indication): heliest-run on the checked-in captures (tests/can/replay/, IMU at
+// 100 and 200 Hz) gives the checked-in output. A failing replay after an intended change:
+// tools/update-replay, and the diff goes into review with the change.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,6 +54,36 @@ std::vector<double> last_row(const std::string& csv_text) {
   std::string c;
   while (std::getline(cells, c, ',')) v.push_back(std::atof(c.c_str()));
   return v;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) v.push_back(line);
+  return v;
+}
+
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> v;
+  std::string c;
+  std::istringstream in(line);
+  while (std::getline(in, c, ',')) v.push_back(c);
+  if (!line.empty() && line.back() == ',') v.push_back("");
+  return v;
+}
+
+// Integer fields (mode, flags, and numbers printed without a point or exponent) must match
+// exactly; other numbers within 1e-9 + 1e-6 |reference| (%.9g prints 9 digits; the margin is for
+// another compiler's floating-point contraction, far below any change of behaviour).
+bool field_matches(const std::string& got, const std::string& want) {
+  if (got == want) return true;
+  if (want.find_first_of(".eE") == std::string::npos && want.find("nan") == std::string::npos) return false;
+  char* end = nullptr;
+  const double g = std::strtod(got.c_str(), &end);
+  if (got.empty() || *end) return false;
+  const double w = std::strtod(want.c_str(), nullptr);
+  return std::abs(g - w) <= 1e-9 + 1e-6 * std::abs(w);
 }
 
 class HeliestRun : public ::testing::Test {
@@ -125,6 +158,72 @@ TEST_F(HeliestRun, UsageErrorsExitTwo) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--origin wants LAT,LON,ALT"), std::string::npos) << r.err;
   EXPECT_EQ(run(kRun + " --log x --publish-rate fast").status, 2);
+}
+
+class Replay : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Replay, TheCheckedInCaptureGivesTheReferenceOutput) {
+  const std::string name = GetParam(), ref = std::string(HELIEST_REPLAY_DIR) + "/" + name;
+  // As tools/update-replay runs it: in a scratch directory, the capture under its own name.
+  const std::string dir = kDir + "replay_" + name;
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + " && cp " + ref + ".log " + dir).c_str()), 0);
+  const Result r = run("cd " + dir + " && " + kRun + " --log " + name +
+                       ".log --out estimate.csv --publish-log 3501.log");
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  // The summary: every count, exactly.
+  const auto got_summary = lines_of(r.err), want_summary = lines_of(slurp(ref + ".summary.txt"));
+  ASSERT_FALSE(want_summary.empty()) << "no reference: tools/update-replay";
+  EXPECT_EQ(got_summary, want_summary);
+
+  // The estimate CSV: the header and the number of rows exactly, the fields as field_matches.
+  const auto got = lines_of(slurp(dir + "/estimate.csv")), want = lines_of(slurp(ref + ".estimate.csv"));
+  ASSERT_EQ(got.size(), want.size());
+  ASSERT_FALSE(want.empty());
+  EXPECT_EQ(got[0], want[0]);
+  int mismatches = 0;
+  for (std::size_t i = 1; i < want.size() && mismatches < 10; ++i) {
+    const auto g = fields_of(got[i]), w = fields_of(want[i]);
+    ASSERT_EQ(g.size(), w.size()) << "row " << i;
+    for (std::size_t k = 0; k < w.size(); ++k)
+      if (!field_matches(g[k], w[k])) {
+        ADD_FAILURE() << "row " << i << " column " << fields_of(want[0])[k] << ": " << g[k] << ", reference " << w[k];
+        ++mismatches;
+      }
+  }
+
+  // The 3501 frames: identifiers and times exactly (their values are the CSV's, checked above).
+  auto heads = [](const std::vector<std::string>& v) {
+    std::vector<std::string> h;
+    for (const std::string& l : v) h.push_back(l.substr(0, l.find('#')));
+    return h;
+  };
+  const auto got_pub = lines_of(slurp(dir + "/3501.log")), want_pub = lines_of(slurp(ref + ".3501.log"));
+  EXPECT_EQ(heads(got_pub), heads(want_pub));
+}
+
+INSTANTIATE_TEST_SUITE_P(Captures, Replay, ::testing::Values("capture-100hz", "capture-200hz"));
+
+// Independent of the reference: at 200 Hz the IMU interval comes from the stamps and the 3501 rate
+// is the default 10 Hz on the estimate's time: 2 s of increments from t = 5 ms, so one frame in each
+// 100 ms period, the first at the first step (5 ms), then at 0.1, 0.2, ... 2.0 s: 21 frames.
+TEST(Replay, At200HzTheIntervalAndThe3501RateComeFromTheTimeStamps) {
+  const std::string dir = kDir + "replay_rate";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  const Result r = run(kRun + " --log " + HELIEST_REPLAY_DIR + "/capture-200hz.log --out " + dir +
+                       "/estimate.csv --publish-log " + dir + "/3501.log");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("IMU interval from its time tags 5000 us"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mode navigating"), std::string::npos) << r.err;
+  const auto rows = lines_of(slurp(dir + "/estimate.csv"));
+  EXPECT_EQ(rows.size(), 1U + 400U);  // one row per increment
+  const auto pub = lines_of(slurp(dir + "/3501.log"));
+  ASSERT_EQ(pub.size(), 21U);
+  for (std::size_t i = 0; i < pub.size(); ++i) {
+    // "(SECONDS.USEC) can0 120##..." : the frame's estimate time, 100 ms apart.
+    const double t = std::atof(pub[i].c_str() + 1);
+    EXPECT_NEAR(t, i == 0 ? 0.005 : 0.1 * double(i), 1e-6) << pub[i];
+  }
 }
 
 }  // namespace
