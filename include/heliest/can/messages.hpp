@@ -44,7 +44,7 @@ inline constexpr std::uint16_t kValidTimemarkTimeout = 1U << 4;
 inline constexpr std::uint16_t kValidBitFailure = 1U << 5;
 inline constexpr std::uint16_t kValidConstellationChange = 1U << 6;
 // Bits 7-15 are spare in the C-MIGITS's 3500; heliest's own 3500 (its estimator's status,
-// can/estimator_status.hpp) carries its health there, so a C-MIGITS parser still reads the message.
+// src/io/system_status.hpp) carries its health there, so a C-MIGITS parser still reads the message.
 inline constexpr std::uint16_t kValidImuSaturated = 1U << 7;         // an IMU sample beyond range, since start
 inline constexpr int kValidInclinometerHealthShift = 8;              // bits 8-9: a SensorHealthCode
 inline constexpr int kValidCompassHealthShift = 10;                  // bits 10-11
