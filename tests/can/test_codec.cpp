@@ -148,17 +148,17 @@ void check_values(Field field, double lo, double hi, double lsb, const char* wha
 }
 
 TEST(CanCodec, ValuesRoundTripWithinHalfAnLsbOverEachFieldsRange) {
-  const double semi = kPi * std::ldexp(1.0, -31);  // F@0 semicircles, in radians
+  const double semi = pi * std::ldexp(1.0, -31);  // F@0 semicircles, in radians
   const double lsb0 = std::ldexp(1.0, -31), lsb10 = std::ldexp(1.0, -21), lsb15 = std::ldexp(1.0, -16);
   check_values<ImuIncrement>([](auto& m) -> double& { return m.delta_theta[1]; }, -1, 1 - lsb0, lsb0, "dtheta");
   check_values<ImuIncrement>([](auto& m) -> double& { return m.delta_velocity[2]; }, -1024, 1024 - lsb10, lsb10, "dv");
-  check_values<NavSolution>([](auto& m) -> double& { return m.latitude; }, -kPi, kPi - semi, semi, "lat");
-  check_values<NavSolution>([](auto& m) -> double& { return m.longitude; }, -kPi, kPi - semi, semi, "lon");
+  check_values<NavSolution>([](auto& m) -> double& { return m.latitude; }, -pi, pi - semi, semi, "lat");
+  check_values<NavSolution>([](auto& m) -> double& { return m.longitude; }, -pi, pi - semi, semi, "lon");
   check_values<NavSolution>([](auto& m) -> double& { return m.altitude; }, -32768, 32768 - lsb15, lsb15, "alt");
   check_values<NavSolution>([](auto& m) -> double& { return m.velocity_up; }, -1024, 1024 - lsb10, lsb10, "vu");
-  check_values<NavSolution>([](auto& m) -> double& { return m.heading; }, -kPi, kPi - semi, semi, "heading");
-  check_values<CompassYaw>([](auto& m) -> double& { return m.yaw; }, -kPi, kPi - semi, semi, "yaw");
-  check_values<Inclinometers>([](auto& m) -> double& { return m.pitch; }, -kPi, kPi - semi, semi, "pitch");
+  check_values<NavSolution>([](auto& m) -> double& { return m.heading; }, -pi, pi - semi, semi, "heading");
+  check_values<CompassYaw>([](auto& m) -> double& { return m.yaw; }, -pi, pi - semi, semi, "yaw");
+  check_values<Inclinometers>([](auto& m) -> double& { return m.pitch; }, -pi, pi - semi, semi, "pitch");
   check_values<GpsFix>([](auto& m) -> double& { return m.altitude; }, -32768, 32768 - lsb15, lsb15, "gps alt");
   check_values<SystemStatus>([](auto& m) -> double& { return m.velocity_error; }, -1024, 1024 - lsb10, lsb10, "verr");
 }
@@ -220,14 +220,14 @@ TEST(CanCodec, CircularAnglesWrapInsteadOfSaturating) {
   ASSERT_EQ(encode(y, f), EncodeStatus::kOk);
   CompassYaw back;
   ASSERT_EQ(decode(f, back), DecodeError::kOk);
-  EXPECT_NEAR(back.yaw, 3.5 - 2 * kPi, 2e-9);
-  y.yaw = kPi;  // +pi is the same direction as -pi, the format's lowest value
+  EXPECT_NEAR(back.yaw, 3.5 - 2 * pi, 2e-9);
+  y.yaw = pi;  // +pi is the same direction as -pi, the format's lowest value
   ASSERT_EQ(encode(y, f), EncodeStatus::kOk);
   EXPECT_EQ(test::le_i32(f, 18), -2147483647 - 1);
-  y.yaw = -7 * kPi / 2;  // -630 degrees = +90 degrees
+  y.yaw = -7 * pi / 2;  // -630 degrees = +90 degrees
   ASSERT_EQ(encode(y, f), EncodeStatus::kOk);
   ASSERT_EQ(decode(f, back), DecodeError::kOk);
-  EXPECT_NEAR(back.yaw, kPi / 2, 2e-9);
+  EXPECT_NEAR(back.yaw, pi / 2, 2e-9);
 }
 
 TEST(CanCodec, NonFiniteValuesAreRefused) {
