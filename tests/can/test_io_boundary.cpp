@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "can/candump_log.hpp"
+#include "can/message_source.hpp"
 #include "heliest/can/codec.hpp"
 #include "heliest/common/constants.hpp"
 #include "heliest/estimator/estimator.hpp"
@@ -106,6 +108,45 @@ TEST(EstimatorInput, TheImuIntervalIsTheShortestBetweenStampsAtAnyRate) {
     EXPECT_EQ(in.imu_period_us(), period);
     EXPECT_NEAR(est.imu.back().dt, seconds(period), 1e-15);
   }
+}
+
+// The soak's in-memory bus: a capture stream that is read to its end, filled again and read on,
+// every line counted once; times in microseconds (tag -> time_us, log timestamp -> receive_us).
+TEST(CaptureStream, ReadsOnAfterItsEndAsTheCallerFillsIt) {
+  std::stringstream bus;
+  const auto src = io::open_capture_stream(bus);
+  io::CandumpWriter w(bus, 6);
+  auto put = [&](TimeUs tag, std::int64_t stamp_ns) {
+    can::ImuIncrement m;
+    m.time_tag = can::TimeTag::from_us(tag);
+    can::Frame f;
+    ASSERT_EQ(can::encode(m, f), can::EncodeStatus::kOk);
+    w.write(stamp_ns, "can0", f);
+  };
+  put(1000000, 1700000000000000000);
+  put(1010000, 1700000000010000000);
+  io::Sample s;
+  ASSERT_EQ(src->next(s), io::SourceStatus::kSample);
+  EXPECT_EQ(s.time_us, 1000000);
+  EXPECT_EQ(s.receive_us, 1700000000000000);
+  ASSERT_EQ(src->next(s), io::SourceStatus::kSample);
+  EXPECT_EQ(s.time_us, 1010000);
+  EXPECT_EQ(src->next(s), io::SourceStatus::kEnd);
+  bus.clear();
+  bus.str(std::string());
+  bus << "garbage\n";
+  put(1030000, 1700000000030000000);  // one increment lost in between
+  ASSERT_EQ(src->next(s), io::SourceStatus::kSample);
+  EXPECT_EQ(s.time_us, 1030000);
+  EXPECT_EQ(s.receive_us, 1700000000030000);
+  EXPECT_EQ(src->next(s), io::SourceStatus::kEnd);
+  const io::SourceStats& st = src->stats();
+  EXPECT_EQ(st.lines, 4U);
+  EXPECT_EQ(st.malformed_lines, 1U);
+  EXPECT_EQ(st.frames_read, 3U);
+  EXPECT_EQ(st.decode.decoded(), 3U);
+  EXPECT_EQ(st.time.accepted, 3U);
+  EXPECT_EQ(st.time.missing_increments, 1U);
 }
 
 TEST(Origin, TheOneParserTakesLatLonAltInDegrees) {

@@ -11,6 +11,8 @@
 // rejected by reason, time-tag checks, malformed lines, kernel drops, error frames by class.
 #include <CLI/CLI.hpp>
 
+#include "io/cli.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -191,9 +193,9 @@ int main(int argc, char** argv) {
   dec->add_option("--out", out_path, "CSV (default: standard output)");
   dec->add_option("--count", count, "live: stop after N messages");
   dec->add_option("--idle-timeout", idle, "live: stop after S seconds without frames")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(io::non_negative());
   CLI::App* syn = app.add_subcommand("synth", "write a deterministic synthetic capture");
-  syn->add_option("--seconds", seconds, "length, s")->required()->check(CLI::PositiveNumber);
+  syn->add_option("--seconds", seconds, "length, s")->required()->check(io::positive());
   syn->add_option("--out", out_path, "capture file")->required();
   syn->add_option("--interface", interface, "interface name in the capture")->capture_default_str();
   try {

@@ -5,6 +5,8 @@
 // See README.md beside this file.
 #include <CLI/CLI.hpp>
 
+#include "io/cli.hpp"
+
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -88,11 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--publish-log", o.publish_log,
                  "write the 3501 frames to a candump capture, stamped with the estimate's time");
   app.add_option("--publish-rate", o.publish_rate, "3501 rate, Hz, on the IMU's time stamps")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(io::positive());
   app.add_option("--origin", o.origin_text, std::string("NED origin, ") + io::kOriginHelp +
                                                 " (default: the first GPS fix)");
   app.add_option("--idle-timeout", o.idle_s, "live input: stop after S seconds without frames (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(io::non_negative());
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -19,6 +19,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "io/cli.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -114,13 +116,14 @@ struct Options {
 int parse(int argc, char** argv, Options& o) {
   CLI::App app{"heliest-soak: a long accelerated flight through capture, decoding and estimation"};
   app.name("heliest-soak");
-  app.add_option("--hours", o.hours, "simulated hours")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--hours", o.hours, "simulated hours")->capture_default_str()->check(io::positive());
   app.add_option("--seed", o.seed, "random seed")->capture_default_str();
-  app.add_option("--drop-rate", o.drop, "probability that a line is lost")->check(CLI::Range(0.0, 0.999999));
+  const CLI::Validator probability = io::number_in(0, std::nextafter(1.0, 0.0), false, "must be in [0, 1)");
+  app.add_option("--drop-rate", o.drop, "probability that a line is lost")->check(probability);
   app.add_option("--corrupt-rate", o.corrupt, "probability that a line has a bit flipped")
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(probability);
   app.add_option("--window", o.window, "statistics window, s (the \"hour\")")->capture_default_str()
-      ->check(CLI::Range(60.0, 1e12));
+      ->check(io::number_in(60, HUGE_VAL, false, "must be >= 60 s"));
   app.add_option("--json", o.json, "write the summary for tools/make-report");
   app.add_option("--csv", o.csv, "write every estimate (the estimate CSV schema; large)");
   try {
