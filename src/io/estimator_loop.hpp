@@ -45,6 +45,8 @@ class EstimatorLoop {
     }
     const InputKind kind = input_.push(est_, s.message, s.time_us);
     if (kind == InputKind::kImu) {
+      // The one call of step() for heliest-run and heliest-soak. With Estimator::step(TimeUs now)
+      // it becomes step(s.time_us) here, and a live source's idle turns call it with the clock.
       const auto& e = est_.step();  // the fixed-rate loop: one step per increment
       if (csv_) *csv_ << estimate_csv_row(e);
       if (send_) publish(e);

@@ -44,6 +44,7 @@
 #include "io/estimator_loop.hpp"
 #include "heliest_sim/capture.hpp"
 #include "heliest_sim/estimator_observer.hpp"
+#include "heliest_sim/rng.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
 
@@ -82,16 +83,9 @@ long resident_kib() {
   return resident * (sysconf(_SC_PAGESIZE) / 1024);
 }
 
-// splitmix64: the lossy bus's own stream, so that loss does not disturb the sensor noise.
-struct Loss {
-  std::uint64_t s;
-  double uniform() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  }
-};
+// The lossy bus draws from its own stream of the simulator's RNG, so that loss does not disturb
+// the sensor noise.
+constexpr std::uint64_t kLossStream = 0x105E;
 
 struct Hour {
   double att_sq = 0, pos_sq = 0, vel_sq = 0;  // sums of squared errors (deg^2, m^2, (m/s)^2)
@@ -171,7 +165,7 @@ int main(int argc, char** argv) {
   io::EstimatorLoop<heliest::Estimator<double>> loop(
       est, io::Geodetic{kOriginDeg[0] * heliest::deg, kOriginDeg[1] * heliest::deg, kOriginDeg[2]},
       opt.csv.empty() ? nullptr : &csv);
-  Loss loss{opt.seed ^ 0xD1B54A32D192ED03ULL};
+  hs::Rng loss(opt.seed, kLossStream);
   std::uint64_t dropped = 0, corrupted = 0;
   std::string line;
 
