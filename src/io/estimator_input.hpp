@@ -3,7 +3,8 @@
 // feeds an Estimator from frames (heliest-run, heliest-soak, through io::EstimatorLoop): 3502
 // increments, inclinometers and compass as they are, 4002 GPS fixes as NED positions about a local
 // frame. Times are heliest::TimeUs throughout. The IMU's interval is taken from its own time tags
-// (the shortest interval seen), so that any IMU rate works without configuration.
+// (each increment's interval; the shortest seen as the nominal one), so that any IMU rate works
+// without configuration.
 #include <cstdint>
 #include <optional>
 #include <variant>
@@ -62,13 +63,17 @@ class EstimatorInput {
   InputKind convert(Est& est, const can::AnyMessage& m, TimeUs t) {
     using Scalar = typename std::decay_t<decltype(est.estimate().position)>::Scalar;
     if (const auto* x = std::get_if<can::ImuIncrement>(&m)) {
-      if (have_imu_ && t > last_imu_us_ && (imu_period_us_ == 0 || t - last_imu_us_ < imu_period_us_))
-        imu_period_us_ = t - last_imu_us_;
+      // An increment covers the interval since the previous one: that interval, unless increments
+      // were lost in between (more than 1.5 nominal intervals), when it covers one nominal interval
+      // and the Estimator bridges the rest. Nominal: the shortest interval seen.
+      const TimeUs interval = have_imu_ && t > last_imu_us_ ? t - last_imu_us_ : 0;
+      if (interval > 0 && (imu_period_us_ == 0 || interval < imu_period_us_)) imu_period_us_ = interval;
       have_imu_ = true;
       last_imu_us_ = t;
       ImuSample<Scalar> s;
       s.time_us = static_cast<decltype(s.time_us)>(t);
-      s.dt = seconds<Scalar>(imu_period_us_);  // 0 (the configured period) until measured
+      // 0 (the configured period) until an interval is known.
+      s.dt = seconds<Scalar>(interval > 0 && 2 * interval <= 3 * imu_period_us_ ? interval : imu_period_us_);
       s.delta_theta = Vector3<Scalar>(Scalar(x->delta_theta[0]), Scalar(x->delta_theta[1]), Scalar(x->delta_theta[2]));
       s.delta_velocity =
           Vector3<Scalar>(Scalar(x->delta_velocity[0]), Scalar(x->delta_velocity[1]), Scalar(x->delta_velocity[2]));

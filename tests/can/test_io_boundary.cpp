@@ -107,7 +107,15 @@ TEST(EstimatorInput, TheImuIntervalIsTheShortestBetweenStampsAtAnyRate) {
     }
     EXPECT_EQ(in.imu_period_us(), period);
     EXPECT_NEAR(est.imu.back().dt, seconds(period), 1e-15);
+    EXPECT_NEAR(est.imu[21].dt, seconds(period), 1e-15);  // after the loss: one interval, not four
   }
+  // A jittery clock: each increment covers its own interval.
+  RecordingEstimator est;
+  io::EstimatorInput in;
+  const TimeUs stamps[] = {1000000, 1010000, 1019800, 1030100, 1040000};
+  for (TimeUs t : stamps) in.push(est, increment(0), t);
+  EXPECT_EQ(in.imu_period_us(), 9800);
+  for (int k = 1; k < 5; ++k) EXPECT_NEAR(est.imu[k].dt, seconds(stamps[k] - stamps[k - 1]), 1e-15) << k;
 }
 
 // The soak's in-memory bus: a capture stream that is read to its end, filled again and read on,
