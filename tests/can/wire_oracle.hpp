@@ -2,12 +2,13 @@
 // Test-side model of the serial-line message format, written from the C-MIGITS guide's description
 // (not from the codec): words are little-endian, checksums are two's complements of word sums.
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "heliest/can/frame.hpp"
 
-namespace heliest::can::test {
+namespace heliest::test {
+
+using can::Frame;
 
 inline std::vector<std::uint16_t> words_of(const std::uint8_t* p, int n) {
   std::vector<std::uint16_t> w(static_cast<std::size_t>(n));
@@ -43,7 +44,9 @@ inline Frame build_frame(std::uint32_t can_id, std::uint16_t message_id, std::ui
   return f;
 }
 
-inline std::vector<std::uint16_t> random_words(std::mt19937_64& rng, int n) {
+// n random words from any generator whose call gives random bits.
+template <class Generator>
+std::vector<std::uint16_t> random_words(Generator& rng, int n) {
   std::vector<std::uint16_t> w(static_cast<std::size_t>(n));
   for (auto& x : w) x = static_cast<std::uint16_t>(rng());
   return w;
@@ -72,4 +75,4 @@ inline const std::vector<MessageFacts>& all_messages() {
   return m;
 }
 
-}  // namespace heliest::can::test
+}  // namespace heliest::test
