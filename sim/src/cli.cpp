@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "heliest_sim/parse.hpp"
+#include "io/origin.hpp"
 
 namespace heliest_sim {
 
@@ -188,15 +189,13 @@ bool apply_option(const std::string& key, const std::string& value, CliOptions& 
     o.capture_interface = value;
     return true;
   }
-  if (key == "origin") {
-    double lat = 0, lon = 0, alt = 0;
-    char extra = 0;
-    if (std::sscanf(value.c_str(), "%lf,%lf,%lf%c", &lat, &lon, &alt, &extra) != 3 || !(std::abs(lat) <= 90) ||
-        !(std::abs(lon) <= 180) || !std::isfinite(alt)) {
-      err = "--origin wants LAT,LON,ALT in degrees and metres, got '" + value + "'";
+  if (key == "origin") {  // the one origin parser, shared with heliest-run (src/io/origin.hpp)
+    const auto d = heliest::io::parse_origin_deg(value);
+    if (!d) {
+      err = std::string("--origin wants ") + heliest::io::kOriginHelp + ", got '" + value + "'";
       return false;
     }
-    o.origin_deg[0] = lat, o.origin_deg[1] = lon, o.origin_deg[2] = alt;
+    o.origin_deg[0] = (*d)[0], o.origin_deg[1] = (*d)[1], o.origin_deg[2] = (*d)[2];
     return true;
   }
   if (key == "fault") {
