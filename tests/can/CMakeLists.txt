@@ -73,3 +73,12 @@ if(TARGET heliest-can AND TARGET heliest-run)
     HELIEST_REPLAY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/replay")
   add_dependencies(heliest_can_run_tests heliest-run heliest-can)
 endif()
+
+# The soak tests the deployed path: heliest-run on the lines that crossed the soak's lossy bus
+# gives the soak's estimates byte for byte.
+if(TARGET heliest-soak AND TARGET heliest-run)
+  add_test(NAME can_soak_matches_heliest_run
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/soak_matches_run.sh $<TARGET_FILE:heliest-soak>
+            $<TARGET_FILE:heliest-run> ${CMAKE_CURRENT_BINARY_DIR}/soak-matches-run)
+  set_tests_properties(can_soak_matches_heliest_run PROPERTIES LABELS "can;soak" TIMEOUT 300)
+endif()

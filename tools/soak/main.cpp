@@ -103,7 +103,7 @@ struct Options {
   std::uint64_t seed = 1;
   double drop = 0, corrupt = 0;
   double window = 3600;  // s: the statistics' window ("hour" in the output)
-  std::string json, csv;
+  std::string json, csv, capture;
 };
 
 // 0: parsed; otherwise the exit status (0 after --help).
@@ -120,6 +120,7 @@ int parse(int argc, char** argv, Options& o) {
       ->check(io::number_in(60, HUGE_VAL, false, "must be >= 60 s"));
   app.add_option("--json", o.json, "write the summary for tools/make-report");
   app.add_option("--csv", o.csv, "write every estimate (the estimate CSV schema; large)");
+  app.add_option("--capture", o.capture, "write the lines that crossed the lossy bus, a candump capture (large)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -160,6 +161,8 @@ int main(int argc, char** argv) {
     csv.open(opt.csv);
     csv << io::estimate_csv_header();
   }
+  std::ofstream capture;
+  if (!opt.capture.empty()) capture.open(opt.capture);
   // heliest-run's path: the capture source over the in-memory bus, then the loop.
   const std::unique_ptr<io::MessageSource> source = io::open_capture_stream(bus);
   io::EstimatorLoop<heliest::Estimator<double>> loop(
@@ -184,6 +187,7 @@ int main(int argc, char** argv) {
         ++corrupted;
       }
       bus << line << '\n';
+      if (capture.is_open()) capture << line << '\n';
     }
     wire.clear();
     wire.str(std::string());
