@@ -1,7 +1,6 @@
 # CAN: the header-only codec, the DBC, candump logs, SocketCAN, and the vcan checks under QEMU.
 heliest_add_test(heliest_can_codec_tests SOURCES test_codec.cpp LABELS can)
 heliest_add_test(heliest_can_dbc_tests SOURCES test_dbc.cpp LABELS can)
-heliest_add_test(heliest_can_estimator_status_tests SOURCES test_estimator_status.cpp LABELS can)
 heliest_add_test(heliest_can_local_frame_tests SOURCES test_local_frame.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_time_tag_tests SOURCES test_time_tags.cpp LABELS can)
 target_compile_definitions(heliest_can_dbc_tests PRIVATE HELIEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -10,6 +9,9 @@ if(NOT TARGET heliest_can_io)
   return()
 endif()
 heliest_add_test(heliest_can_log_tests SOURCES test_candump_log.cpp LIBS heliest::can_io LABELS can)
+# The io boundary (src/io/): Estimate -> 3500, 3501, CSV; message -> sample; the loop.
+heliest_add_test(heliest_can_estimator_status_tests SOURCES test_estimator_status.cpp LIBS heliest::can_io LABELS can)
+heliest_add_test(heliest_can_io_tests SOURCES test_io_boundary.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_sensor_csv_tests SOURCES test_sensor_csv.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_source_tests SOURCES test_message_source.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_socket_tests SOURCES test_socketcan_native.cpp LIBS heliest::can_io LABELS can)
@@ -67,6 +69,16 @@ endif()
 if(TARGET heliest-can AND TARGET heliest-run)
   heliest_add_test(heliest_can_run_tests SOURCES test_heliest_run.cpp LABELS can)
   target_compile_definitions(heliest_can_run_tests PRIVATE
-    HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>" HELIEST_CAN_BIN="$<TARGET_FILE:heliest-can>")
+    HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>" HELIEST_CAN_BIN="$<TARGET_FILE:heliest-can>"
+    HELIEST_REPLAY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/replay")
   add_dependencies(heliest_can_run_tests heliest-run heliest-can)
+endif()
+
+# The soak tests the deployed path: heliest-run on the lines that crossed the soak's lossy bus
+# gives the soak's estimates byte for byte.
+if(TARGET heliest-soak AND TARGET heliest-run)
+  add_test(NAME can_soak_matches_heliest_run
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/soak_matches_run.sh $<TARGET_FILE:heliest-soak>
+            $<TARGET_FILE:heliest-run> ${CMAKE_CURRENT_BINARY_DIR}/soak-matches-run)
+  set_tests_properties(can_soak_matches_heliest_run PROPERTIES LABELS "can;soak" TIMEOUT 300)
 endif()
