@@ -7,3 +7,11 @@ if(TARGET heliest-sim AND TARGET heliest-results)
             --out ${CMAKE_CURRENT_BINARY_DIR}/report-quick)
   set_tests_properties(results_reduced_report PROPERTIES LABELS "sim;results" TIMEOUT 300)
 endif()
+# The generators of docs/results.md and docs/performance.md refuse a work tree with uncommitted
+# changes unless --allow-dirty (tools/results/provenance.py), on throw-away git repositories.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME results_provenance
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_provenance.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(results_provenance PROPERTIES LABELS "results" TIMEOUT 120)
+endif()
