@@ -42,15 +42,4 @@ Quaternion<Scalar> propagate_quaternion_first_order(const Quaternion<Scalar>& q,
   return Quaternion<Scalar>(quaternion_exp_matrix(omega_avg, dt) * q.coeffs()).normalized();
 }
 
-/// End-point rates of an interval from two consecutive delta-theta increments (what a C-MIGITS
-/// sends), assuming the rate varies linearly over both intervals: with dth_prev over [-T, 0] and
-/// dth_now over [0, T], w(0) = (dth_now + dth_prev)/(2T) and w(T) = (3 dth_now - dth_prev)/(2T).
-/// Their mean is dth_now/T, so eq. 10 then integrates exactly the measured increment.
-template <typename Scalar>
-void rates_from_increments(const Vector3<Scalar>& dtheta_prev, const Vector3<Scalar>& dtheta_now, Scalar dt,
-                           Vector3<Scalar>& omega_start, Vector3<Scalar>& omega_end) {
-  omega_start = (dtheta_now + dtheta_prev) / (Scalar(2) * dt);
-  omega_end = (Scalar(3) * dtheta_now - dtheta_prev) / (Scalar(2) * dt);
-}
-
 }  // namespace heliest
