@@ -190,6 +190,13 @@ int main(int argc, char** argv) {
     std::cerr << "heliest-results: cannot write '" << csv << "'\n";
     return 1;
   }
+  const std::vector<std::string> bad_stats = non_finite(r);
+  if (!bad_stats.empty()) {
+    std::cerr << "heliest-results: " << bad_stats.size() << " statistics are not finite (null in the JSON):";
+    for (const std::string& b : bad_stats) std::cerr << "\n  " << b;
+    std::cerr << "\n";
+    return 1;
+  }
   for (const FeedbackSummary& f : r.summaries)
     if (f.runs == 0) return 1;
   return 0;

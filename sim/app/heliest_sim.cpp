@@ -1,6 +1,7 @@
 // heliest-sim: runs the paper's scenario (or prints a trim) and writes CSV. Output is assembled in
 // memory and written only when the run completes, so a failed run leaves no partial file behind.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -27,6 +28,17 @@ bool write_file(const std::string& path, const std::string& text, std::string& e
   if (path == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
     return std::fflush(stdout) == 0;
+  }
+  // Not a regular file (/dev/null, a FIFO, a terminal): written in place; renaming a temporary
+  // over it would replace the device with a file.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    f.flush();
+    if (!f.good()) err = "cannot write '" + path + "'";
+    return f.good();
   }
   const std::string tmp = path + ".partial";
   {

@@ -47,9 +47,15 @@ double sample_sd(const std::vector<double>& v, double mean) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
-void put_number(std::string& s, double v) {
+// A number as text: JSON has no NaN or infinity, so there a non-finite value is null (which the
+// report generator refuses: a NaN must not pass for a small error); the CSV keeps nan / inf.
+void put_number(std::string& s, double v, bool json = true) {
+  if (json && !std::isfinite(v)) {
+    s += "null";
+    return;
+  }
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", std::isfinite(v) ? v : 0.0);
+  std::snprintf(buf, sizeof buf, "%.6g", v);
   s += buf;
 }
 
@@ -310,6 +316,21 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
   return j;
 }
 
+std::vector<std::string> non_finite(const MonteCarloResult& r) {
+  std::vector<std::string> out;
+  for (const FeedbackSummary& f : r.summaries) {
+    const std::string src = std::string(to_string(f.feedback)) + ": ";
+    for (const MetricSummary& m : f.metrics) {
+      const std::pair<const char*, double> stats[] = {{"mean", m.mean}, {"sd", m.sd}, {"min", m.min}, {"max", m.max}};
+      for (const auto& [stat, v] : stats)
+        if (!std::isfinite(v)) out.push_back(src + m.name + " " + stat);
+    }
+    for (const ConsistencySummary& cs : f.consistency)
+      if (!std::isfinite(cs.average)) out.push_back(src + cs.name + " average");
+  }
+  return out;
+}
+
 std::string runs_csv(const MonteCarloResult& r) {
   std::string s = "feedback,seed,ok,wall[s]";
   const RunResult* proto = nullptr;
@@ -325,15 +346,15 @@ std::string runs_csv(const MonteCarloResult& r) {
   s += "\n";
   for (const RunResult& x : r.runs) {
     s += std::string(to_string(x.feedback)) + "," + std::to_string(x.seed) + "," + (x.ok ? "1" : "0") + ",";
-    put_number(s, x.wall);
+    put_number(s, x.wall, false);
     if (!x.ok && proto) s.append(proto->metrics.size() + 2 * proto->consistency.size(), ',');
     for (const Metric& m : x.metrics) {
       s += ",";
-      put_number(s, m.value);
+      put_number(s, m.value, false);
     }
     for (const ChiSquareSum& cs : x.consistency) {
       s += ",";
-      put_number(s, cs.average());
+      put_number(s, cs.average(), false);
       s += "," + std::to_string(cs.count);
     }
     s += "\n";

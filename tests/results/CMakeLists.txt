@@ -8,10 +8,11 @@ if(TARGET heliest-sim AND TARGET heliest-results)
   set_tests_properties(results_reduced_report PROPERTIES LABELS "sim;results" TIMEOUT 300)
 endif()
 # The generators of docs/results.md and docs/performance.md refuse a work tree with uncommitted
-# changes unless --allow-dirty (tools/results/provenance.py), on throw-away git repositories.
+# changes unless --allow-dirty (tools/results/provenance.py), on throw-away git repositories; the
+# report refuses a non-finite statistic.
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
-  add_test(NAME results_provenance
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_provenance.py ${PROJECT_SOURCE_DIR})
-  set_tests_properties(results_provenance PROPERTIES LABELS "results" TIMEOUT 120)
+  add_test(NAME results_generators
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_generators.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(results_generators PROPERTIES LABELS "results" TIMEOUT 120)
 endif()

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <regex>
 
 #include "heliest/common/chi_square.hpp"
 #include "heliest_sim/monte_carlo.hpp"
@@ -19,6 +21,11 @@ MonteCarloConfig small() {
   c.first_seed = 7;
   c.settle = 2.0;
   return c;
+}
+
+// The JSON without the two lines that may differ between equal Monte Carlos (threads, wall time).
+std::string without_run_details(const std::string& json) {
+  return std::regex_replace(json, std::regex("\n  \"(threads|wall_s)\": [^\n]*"), "");
 }
 
 void expect_same(const RunResult& a, const RunResult& b) {
@@ -47,7 +54,11 @@ TEST(MonteCarlo, SameResultForAnyThreadCountAndAlone) {
     expect_same(a.runs[i], b.runs[i]);
   }
   expect_same(a.runs[4], run_one(one, FeedbackSource::kSensors, 8));  // feedback-major, seeds in order
-  EXPECT_EQ(to_json(one, a).substr(0, 200), to_json(three, b).substr(0, 200));
+  // The whole document, settings and every summary, is the same (only threads and wall time differ).
+  const std::string ja = to_json(one, a), jb = to_json(three, b);
+  EXPECT_NE(ja, without_run_details(ja));  // the two lines were there and are gone
+  EXPECT_EQ(without_run_details(ja), without_run_details(jb));
+  EXPECT_NE(ja.find("\"filter.attitude.rms.phi\": {\"mean\": "), std::string::npos);  // results are in it
 }
 
 TEST(MonteCarlo, SummariesAreTheStatisticsOfTheRuns) {
@@ -79,6 +90,33 @@ TEST(MonteCarlo, SummariesAreTheStatisticsOfTheRuns) {
   };
   EXPECT_LT(mean_of("filter.attitude.rms.phi"), mean_of("raw.attitude.rms.phi"));
   EXPECT_GT(mean_of("tracking.theta.rms.deg"), 0.0);
+}
+
+// A NaN statistic must fail loudly, not pass for a zero error: null in the JSON (which the report
+// generator refuses), nan in the runs CSV, and listed by non_finite() (heliest-results exits 1).
+TEST(MonteCarlo, NonFiniteStatisticIsNullNotZero) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  RunResult a, b;
+  a.ok = b.ok = true;
+  a.feedback = b.feedback = FeedbackSource::kEstimator;
+  a.seed = 1, b.seed = 2;
+  a.metrics = {{"filter.attitude.rms.phi", 0.5}, {"filter.attitude.rms.theta", nan}};
+  b.metrics = {{"filter.attitude.rms.phi", 0.7}, {"filter.attitude.rms.theta", 0.2}};
+  MonteCarloResult r;
+  r.runs = {a, b};
+  r.summaries = {summarise(FeedbackSource::kEstimator, {&r.runs[0], &r.runs[1]})};
+  const std::string json = to_json(small(), r);
+  EXPECT_NE(json.find("\"filter.attitude.rms.theta\": {\"mean\": null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"filter.attitude.rms.phi\": {\"mean\": 0.6,"), std::string::npos) << json;
+  EXPECT_EQ(json.find("nan"), std::string::npos);  // not valid JSON
+  const std::vector<std::string> bad = non_finite(r);
+  ASSERT_FALSE(bad.empty());
+  EXPECT_EQ(bad.front(), "estimator: filter.attitude.rms.theta mean");
+  for (const std::string& x : bad) EXPECT_NE(x.find("rms.theta"), std::string::npos) << x;  // phi is fine
+  EXPECT_NE(runs_csv(r).find(",nan"), std::string::npos);
+  r.runs[0].metrics[1].value = 0.1;
+  r.summaries = {summarise(FeedbackSource::kEstimator, {&r.runs[0], &r.runs[1]})};
+  EXPECT_TRUE(non_finite(r).empty());
 }
 
 TEST(MonteCarlo, FailedRunsAreCountedNotAveraged) {

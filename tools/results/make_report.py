@@ -45,10 +45,25 @@ def chi2_quantile(p, k):
     return k * (1 - 2 / (9 * k) + z * math.sqrt(2 / (9 * k))) ** 3
 
 
+def non_finite(value, path=""):
+    """Paths of the null (heliest-results' non-finite), NaN or infinite numbers in a JSON value."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return [path or "(top)"]
+    if isinstance(value, dict):
+        return [p for k, v in value.items() for p in non_finite(v, f"{path}.{k}" if path else k)]
+    if isinstance(value, list):
+        return [p for i, v in enumerate(value) for p in non_finite(v, f"{path}[{i}]")]
+    return []
+
+
 def load(result_dir):
     d = Path(result_dir)
     mc = json.loads((d / "monte-carlo.json").read_text())
     lr = json.loads((d / "long-run.json").read_text()) if (d / "long-run.json").exists() else None
+    # A NaN statistic is a run gone wrong, never a small error: refuse it loudly.
+    bad = non_finite(mc.get("feedback", []), "feedback") + (non_finite(lr, "long-run") if lr is not None else [])
+    if bad:
+        sys.exit(f"make_report: {len(bad)} statistics are not finite: " + ", ".join(bad[:10]))
     return mc, lr
 
 

@@ -106,5 +106,8 @@ FeedbackSummary summarise(FeedbackSource f, const std::vector<const RunResult*>&
 // Machine-readable output: JSON of the settings, the seeds and every summary; CSV of every run.
 std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r);
 std::string runs_csv(const MonteCarloResult& r);
+// "source: metric stat" of every summary statistic that is not finite (in the JSON: null). A NaN
+// error means a run went wrong; heliest-results fails on any (the report would refuse them too).
+std::vector<std::string> non_finite(const MonteCarloResult& r);
 
 }  // namespace heliest_sim

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The report generators refuse a work tree with uncommitted changes (tools/results/provenance.py).
+"""The report generators refuse a work tree with uncommitted changes (tools/results/provenance.py),
+and refuse a non-finite statistic (null in heliest-results' JSON) instead of passing it as a goal met.
 
 Oracle: git repositories built here, whose state (clean, a tracked file changed, a staged change,
 an untracked file, an ignored file) is known by construction; the generators tools/make-report and
@@ -14,7 +15,7 @@ import tempfile
 import unittest
 from pathlib import Path
 
-ROOT = Path(sys.argv.pop(1) if len(sys.argv) > 1 else Path(__file__).resolve().parents[2])
+ROOT = Path(sys.argv.pop(1) if len(sys.argv) > 1 else Path(__file__).parents[2]).resolve()
 PROVENANCE = ROOT / "tools" / "results" / "provenance.py"
 
 
@@ -141,6 +142,37 @@ class Generators(unittest.TestCase):
         r = self.generator("make-performance", "--allow-dirty")
         self.assertNotEqual(r.returncode, 3, r.stderr)
         self.assertNotIn("uncommitted changes", r.stderr)
+
+
+class ReportRefusesNonFinite(unittest.TestCase):
+    """make_report.py check: a null (heliest-results' NaN) or NaN statistic fails loudly."""
+
+    def check(self, value):
+        d = Path(tempfile.mkdtemp(prefix="heliest-report-"))
+        try:
+            metric = '{"mean": %s, "sd": 0, "min": 0, "max": 0}' % value
+            (d / "monte-carlo.json").write_text(
+                '{"settings": {}, "seeds": [1], "feedback": [{"source": "estimator", "runs": 1, "failed": 0, '
+                '"failures": [], "metrics": {"filter.attitude.rms.phi": %s}, "consistency": {}}]}' % metric)
+            return run([sys.executable, str(ROOT / "tools/results/make_report.py"), "check", str(d)], d)
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+    def test_null_is_refused(self):
+        r = self.check("null")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("not finite", r.stderr)
+        self.assertIn("filter.attitude.rms.phi.mean", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_nan_is_refused(self):
+        r = self.check("NaN")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("not finite", r.stderr)
+
+    def test_finite_gets_past_the_refusal(self):
+        r = self.check("0.01")
+        self.assertNotIn("not finite", r.stderr)
 
 
 if __name__ == "__main__":
