@@ -51,7 +51,7 @@ void print_tables(const MonteCarloConfig& c, const MonteCarloResult& r) {
               r.wall);
   std::printf("scenario: %.1f s, step to theta %.0f, phi %.0f deg at %.1f s; estimator aligned from %s; "
               "errors from t = %.1f s; mean (sd) over seeds\n",
-              c.scenario.duration, c.scenario.theta_cmd * 180 / M_PI, c.scenario.phi_cmd * 180 / M_PI,
+              c.scenario.duration, c.scenario.theta_cmd / heliest::deg, c.scenario.phi_cmd / heliest::deg,
               c.scenario.step_start, to_string(c.scenario.alignment), c.settle);
   const char* quantities[4][3] = {{"attitude", "deg", "phi,theta,psi"}, {"gyro_bias", "deg/s", "p,q,r"},
                                   {"position", "m", "north,east,down"}, {"velocity", "m/s", "vn,ve,vd"}};

@@ -18,7 +18,6 @@
 #include "heliest_sim/faults.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
-#include "heliest_sim/units.hpp"
 
 using namespace heliest_sim;
 
@@ -71,7 +70,7 @@ int print_trim(double speed) {
       "speed[m/s],theta_0[rad],theta_1s[rad],theta_1c[rad],theta_0t[rad],phi[deg],theta[deg],power[kW],"
       "theta_0t_tip[rad]\n");
   std::printf("%.6g,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.2f,%.6f\n", speed, t.controls(0), t.controls(1), t.controls(2),
-              t.controls(3), t.attitude.phi / units::kDegree, t.attitude.theta / units::kDegree, t.loads.power / 1e3,
+              t.controls(3), t.attitude.phi / heliest::deg, t.attitude.theta / heliest::deg, t.loads.power / 1e3,
               t.controls(3) + m.parameters().tail_rotor.twist);
   return 0;
 }
@@ -91,7 +90,7 @@ void print_errors(const char* what, const char* unit, double scale, const ErrorS
 }
 
 void print_summary(const ScenarioConfig& c, const RunSummary& s, long rows) {
-  const double d = units::kDegree;
+  const double d = heliest::deg;
   std::fprintf(stderr,
                "heliest-sim summary (feedback: %s, seed %llu, estimator aligned from %s)\n"
                "  simulated                %8.3f s (%ld rows, %ld sensor samples, RK4 step %g s)\n"

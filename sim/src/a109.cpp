@@ -15,7 +15,7 @@ double waterline_to_z(double wl, double wl_cg) { return -(wl - wl_cg) * kInch; }
 
 ModelParameters to_si(const A109ParametersUS& a) {
   ModelParameters m{};
-  m.mass = a.weight_lb * kPoundForce / kStandardGravity;
+  m.mass = a.weight_lb * kPoundForce / heliest::g0;
   m.ixx = a.ix * kSlugFootSquared;
   m.iyy = a.iy * kSlugFootSquared;
   m.izz = a.iz * kSlugFootSquared;
@@ -58,14 +58,14 @@ ModelParameters to_si(const A109ParametersUS& a) {
   m.fin = {station_to_x(a.vt_fs_in, a.cg_fs_in), 0.0, waterline_to_z(a.vt_wl_in, a.cg_wl_in),
            a.vt_yuu * kSquareFoot, a.vt_yuv * kSquareFoot, a.vt_ymax * kSquareFoot};
 
-  m.limits.lower[0] = a.collective_min_deg * kDegree;
-  m.limits.upper[0] = a.collective_max_deg * kDegree;
-  m.limits.lower[1] = -a.long_cyclic_max_deg * kDegree;
-  m.limits.upper[1] = a.long_cyclic_max_deg * kDegree;
-  m.limits.lower[2] = -a.lat_cyclic_max_deg * kDegree;
-  m.limits.upper[2] = a.lat_cyclic_max_deg * kDegree;
-  m.limits.lower[3] = (a.pedal_offset_deg - a.pedal_max_deg) * kDegree;
-  m.limits.upper[3] = (a.pedal_offset_deg + a.pedal_max_deg) * kDegree;
+  m.limits.lower[0] = a.collective_min_deg * heliest::deg;
+  m.limits.upper[0] = a.collective_max_deg * heliest::deg;
+  m.limits.lower[1] = -a.long_cyclic_max_deg * heliest::deg;
+  m.limits.upper[1] = a.long_cyclic_max_deg * heliest::deg;
+  m.limits.lower[2] = -a.lat_cyclic_max_deg * heliest::deg;
+  m.limits.upper[2] = a.lat_cyclic_max_deg * heliest::deg;
+  m.limits.lower[3] = (a.pedal_offset_deg - a.pedal_max_deg) * heliest::deg;
+  m.limits.upper[3] = (a.pedal_offset_deg + a.pedal_max_deg) * heliest::deg;
   return m;
 }
 

@@ -21,7 +21,7 @@ bool fail_empty(const std::string& key, std::string& error) {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 bool to_double(const std::string& s, double& v) { return parse_finite(s, v); }
 

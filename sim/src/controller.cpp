@@ -63,7 +63,7 @@ Vec4 IoLinearisingController::output_accelerations(const ObservedState& s, const
 Controls IoLinearisingController::update(const ObservedState& s, const OutputReference& ref,
                                          const Controls& u_prev) {
   Vec4 e = ref.y - outputs(s);
-  e(2) = wrap_pi(e(2));
+  e(2) = heliest::wrap_pi(e(2));
   const Vec4 ed = ref.yd - output_rates(s);
   const Vec4 kp = g_.omega.cwiseProduct(g_.omega);
   const Vec4 kd = 2.0 * g_.zeta.cwiseProduct(g_.omega);

@@ -3,11 +3,6 @@
 #include <cmath>
 
 namespace heliest_sim {
-namespace {
-
-Euler to_sim(const heliest::Euler<double>& e) { return Euler{e.phi, e.theta, e.psi}; }
-
-}  // namespace
 
 const char* to_string(Alignment a) { return a == Alignment::kTruth ? "truth" : "sensors"; }
 
@@ -40,7 +35,7 @@ std::uint64_t to_microseconds(double t) { return static_cast<std::uint64_t>(std:
 
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb) {
   const Euler e = euler_from_quaternion(q_nb);
-  return heliest::quaternion_from_euler(heliest::Euler<double>{e.phi, e.theta, e.psi}).canonical();
+  return heliest::quaternion_from_euler(e).canonical();
 }
 
 namespace {
@@ -101,7 +96,7 @@ bool EstimatorObserver::estimate(double t, ObservedState& out) const {
   if (!navigating()) return false;
   const heliest::Estimate<double>& e = estimator_.estimate();
   out.t = t;
-  out.attitude = to_sim(e.euler);
+  out.attitude = e.euler;
   out.w_b = e.rate;
   out.p_n = e.position;
   out.v_n = e.velocity;
@@ -112,7 +107,7 @@ bool DeadReckoningObserver::estimate(double t, ObservedState& out) const {
   if (!e_.navigating()) return false;
   const heliest::Estimate<double>& e = e_.estimator().estimate();
   out.t = t;
-  out.attitude = to_sim(heliest::euler_from_quaternion(e.dr_attitude));
+  out.attitude = heliest::euler_from_quaternion(e.dr_attitude);
   out.w_b = e_.measured_rate();
   out.p_n = e.dr_position;
   out.v_n = e.dr_velocity;

@@ -12,7 +12,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 bool number(const std::string& s, double& v) { return parse_finite(s, v); }
 
@@ -55,7 +55,7 @@ void spike(SensorSample& s, double size) {
         using T = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<T, ImuSample>) v.delta_theta.x() += size * v.interval;
         else if constexpr (std::is_same_v<T, InclinometerSample>) v.roll += size;
-        else if constexpr (std::is_same_v<T, CompassSample>) v.yaw = wrap_pi(v.yaw + size);
+        else if constexpr (std::is_same_v<T, CompassSample>) v.yaw = heliest::wrap_pi(v.yaw + size);
         else v.position.x() += size;
       },
       s);

@@ -7,8 +7,8 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kGravity = 9.80665;
+using heliest::pi;
+constexpr double kGravity = heliest::g0;
 
 // Distance, speed and acceleration tau seconds into a cruise leg of length T: a trapezoid in speed
 // (ramp up at a to V, hold, ramp down to rest at T).
@@ -52,18 +52,18 @@ RoutePoint route_at(const GuidanceConfig& g, double t) {
   double dist_full = 0, v_full = 0, a_full = 0;
   trapezoid(g.cruise_leg, g.cruise_leg, g.cruise_speed, g.acceleration, dist_full, v_full, a_full);
   for (long k = std::max(0L, legs_done - (legs_done % 4)); k < legs_done; ++k) {
-    r.p += dist_full * Vec3(std::cos(k * kPi / 2), std::sin(k * kPi / 2), 0);
+    r.p += dist_full * Vec3(std::cos(k * pi / 2), std::sin(k * pi / 2), 0);
   }
   const long k = legs_done;  // the cruise leg of this cycle
-  const Vec3 course(std::cos(k * kPi / 2), std::sin(k * kPi / 2), 0);
+  const Vec3 course(std::cos(k * pi / 2), std::sin(k * pi / 2), 0);
   // Heading: leg k-1's course until the middle of this hover leg, then a smooth step to leg k's.
   SmoothStep turn;
-  turn.y0 = Vec4(0, 0, (k - 1) * kPi / 2, 0);
-  turn.y1 = Vec4(0, 0, k * kPi / 2, 0);
+  turn.y0 = Vec4(0, 0, (k - 1) * pi / 2, 0);
+  turn.y1 = Vec4(0, 0, k * pi / 2, 0);
   turn.t0 = 0.5 * (g.hover_leg - g.turn_duration);
   turn.duration = g.turn_duration;
   const OutputReference h = k == 0 ? OutputReference{} : turn.at(std::min(tau, g.hover_leg));
-  r.psi = wrap_pi(h.y(2)), r.psi_d = h.yd(2), r.psi_dd = h.ydd(2);
+  r.psi = heliest::wrap_pi(h.y(2)), r.psi_d = h.yd(2), r.psi_dd = h.ydd(2);
   if (tau > g.hover_leg) {
     double d = 0, v = 0, a = 0;
     trapezoid(tau - g.hover_leg, g.cruise_leg, g.cruise_speed, g.acceleration, d, v, a);

@@ -13,7 +13,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using heliest::pi;
 
 // Solves the report's thrust/inflow pair for the induced velocity v:
 //   T = kt (wb - v)   (blade element),   T = 2 rho A v sqrt(U^2 + (wr - v)^2)   (momentum),
@@ -96,7 +96,7 @@ Model::Model(const ModelParameters& p, double gravity) : p_(p), g_(gravity) {
     RotorConstants c{};
     c.omega_r = r.omega * r.radius;
     c.kt_per_rho = r.omega * r.radius * r.radius * r.lift_slope * r.blades * r.chord / 4.0;
-    c.two_area = 2.0 * kPi * r.radius * r.radius;
+    c.two_area = 2.0 * pi * r.radius * r.radius;
     c.profile_per_rho = r.cd0 * r.radius * r.blades * r.chord * c.omega_r / 8.0;
     return c;
   };
@@ -111,8 +111,8 @@ Model::Model(const ModelParameters& p, double gravity) : p_(p), g_(gravity) {
   dl_db1_ = r.blades / 2.0 * (1.5 * r.flap_inertia * e_r * r.omega * r.omega);
   dl_da1_per_rho_ = 0.5 * r.lift_slope * r.blades * r.chord * r.radius * mr_.omega_r * mr_.omega_r *
                     r.hinge_offset / 6.0;
-  ct_rho_ = p.mass * gravity / (kPi * r.radius * r.radius * mr_.omega_r * mr_.omega_r);
-  a_sigma_ = r.lift_slope * r.blades * r.chord / (kPi * r.radius);
+  ct_rho_ = p.mass * gravity / (pi * r.radius * r.radius * mr_.omega_r * mr_.omega_r);
+  a_sigma_ = r.lift_slope * r.blades * r.chord / (pi * r.radius);
 }
 
 bool Model::within_limits(const Controls& u) const {

@@ -13,7 +13,6 @@
 #include "heliest/common/chi_square.hpp"
 #include "heliest_sim/accuracy.hpp"
 #include "heliest_sim/estimator_observer.hpp"
-#include "heliest_sim/units.hpp"
 
 namespace heliest_sim {
 namespace {
@@ -24,7 +23,7 @@ const char* const kQuantities[4] = {"attitude", "gyro_bias", "position", "veloci
 void add_errors(const char* group, const SourceErrors& s, std::vector<Metric>& out) {
   const ErrorStats<3>* stats[4] = {&s.attitude, &s.gyro_bias, &s.position, &s.velocity};
   for (int q = 0; q < 4; ++q) {
-    const double scale = q < 2 ? 1.0 / units::kDegree : 1.0;  // angles in deg, rates in deg/s
+    const double scale = q < 2 ? 1.0 / heliest::deg : 1.0;  // angles in deg, rates in deg/s
     const Vec3 rms = stats[q]->rms() * scale, mx = stats[q]->max_abs * scale;
     for (int a = 0; a < 3; ++a) out.push_back({std::string(group) + "." + kQuantities[q] + ".rms." + kAxes[q][a], rms(a)});
     for (int a = 0; a < 3; ++a) out.push_back({std::string(group) + "." + kQuantities[q] + ".max." + kAxes[q][a], mx(a)});
@@ -149,7 +148,7 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   add_errors("manoeuvre.filter", m_filter, out.metrics);
   add_errors("manoeuvre.dead_reckoning", m_dead, out.metrics);
   add_errors("manoeuvre.raw", m_raw, out.metrics);
-  const Eigen::Vector2d trms = tracking.rms() / units::kDegree, tmax = tracking.max_abs / units::kDegree;
+  const Eigen::Vector2d trms = tracking.rms() / heliest::deg, tmax = tracking.max_abs / heliest::deg;
   out.metrics.push_back({"tracking.theta.rms.deg", trms(0)});
   out.metrics.push_back({"tracking.phi.rms.deg", trms(1)});
   out.metrics.push_back({"tracking.theta.max.deg", tmax(0)});
@@ -254,7 +253,7 @@ MonteCarloResult run_monte_carlo(const MonteCarloConfig& c, const std::function<
 std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
   const ScenarioConfig& s = c.scenario;
   const SensorConfig& n = s.sensors;
-  const double deg = units::kDegree;
+  const double deg = heliest::deg;
   std::string j = "{\n  \"tool\": \"heliest-results\",\n  \"settings\": {\n";
   const std::pair<const char*, double> settings[] = {
       {"duration_s", s.duration}, {"dt_s", s.dt}, {"control_rate_hz", s.control_rate}, {"log_rate_hz", s.log_rate},

@@ -12,7 +12,6 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Extended state: the rigid body plus int w_b dt and int f_b dt for the IMU increments, integrated
 // by the same RK4 step so the increments are as accurate as the motion.
@@ -116,8 +115,8 @@ std::string validate(const ScenarioConfig& c) {
     if (!on_grid(r, c.dt)) e << name << " " << r << " Hz does not divide the simulation rate " << 1.0 / c.dt << " Hz; ";
   }
   // Commands the aircraft cannot hold: beyond +-60 deg of bank or +-45 deg of pitch.
-  if (!(std::abs(c.theta_cmd) <= 45 * kPi / 180)) e << "theta command beyond +-45 deg; ";
-  if (!(std::abs(c.phi_cmd) <= 60 * kPi / 180)) e << "phi command beyond +-60 deg; ";
+  if (!(std::abs(c.theta_cmd) <= 45 * heliest::deg)) e << "theta command beyond +-45 deg; ";
+  if (!(std::abs(c.phi_cmd) <= 60 * heliest::deg)) e << "phi command beyond +-60 deg; ";
   if (!std::isfinite(c.psi_cmd) || !std::isfinite(c.h_cmd)) e << "psi/h commands must be finite; ";
   e << validate(c.guidance);
   return e.str();
@@ -252,7 +251,7 @@ RunSummary ScenarioRunner::run() {
     sum.max_speed = std::max(sum.max_speed, v_n.norm());
     if (steady) {
       Vec4 err = ref.y - Vec4(e.theta, e.phi, e.psi, -s.p_n.z());
-      err(2) = std::remainder(err(2), 2 * kPi);
+      err(2) = heliest::wrap_pi(err(2));
       sum.max_steady_error = sum.max_steady_error.cwiseMax(err.cwiseAbs());
     }
     if (log_now) {

@@ -98,7 +98,7 @@ void SensorSuite::sample(const SensorTruth& truth, std::vector<SensorSample>& ou
     ++n_compass_;
     CompassSample s;
     s.t_valid = s.t_arrival = t;
-    s.yaw = wrap_pi(e.psi + c_.sigma_attitude * compass_rng_.normal());
+    s.yaw = heliest::wrap_pi(e.psi + c_.sigma_attitude * compass_rng_.normal());
     out.emplace_back(s);
   }
   if (is_due(t, start_, c_.gps_rate, n_gps_)) {

@@ -14,7 +14,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 TEST(ClosedLoop, TruthFeedbackTracksThePapersCommands) {
   const Model m;

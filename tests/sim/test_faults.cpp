@@ -19,7 +19,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 // ---- specs -------------------------------------------------------------------------------
 
@@ -187,7 +187,7 @@ TEST(FaultInjection, EachFaultChangesExactlyWhatItSays) {
     if (c0[i].yaw == c1[i].yaw) continue;
     ++spiked;
     EXPECT_NEAR(c0[i].t_valid, 1.1, 1e-9);  // the first sample at or after 1.05 s
-    EXPECT_NEAR(std::remainder(c1[i].yaw - c0[i].yaw, 2 * M_PI), 30 * kDeg, 1e-12);
+    EXPECT_NEAR(heliest::wrap_pi(c1[i].yaw - c0[i].yaw), 30 * kDeg, 1e-12);
   }
   EXPECT_EQ(spiked, 1);
   const auto i0 = of<InclinometerSample>(clean.samples), i1 = of<InclinometerSample>(f.samples);

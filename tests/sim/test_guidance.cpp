@@ -49,7 +49,7 @@ TEST(Guidance, RoutePositionIsTheIntegralOfItsVelocity) {
   EXPECT_NEAR(route_at(g, cycle + mid).v.y(), 8.0, 1e-12);
   EXPECT_NEAR(route_at(g, 2 * cycle + mid).v.x(), -8.0, 1e-12);
   EXPECT_NEAR(route_at(g, 3 * cycle + mid).v.y(), -8.0, 1e-12);
-  EXPECT_NEAR(route_at(g, cycle + mid).psi, M_PI / 2, 1e-12);
+  EXPECT_NEAR(route_at(g, cycle + mid).psi, heliest::pi / 2, 1e-12);
 }
 
 TEST(Guidance, RefusesLegsTooShortToStop) {

@@ -41,7 +41,7 @@ TEST(RigidBody, FreeFallMatchesTheAnalyticParabola) {
   s.v_b = s.q_nb.toRotationMatrix().transpose() * v0_n;
   s.p_n = Vec3(1, 2, -100);
   StateVector x = s.to_vector();
-  const double g = 9.80665, t = 3.0;
+  const double g = heliest::g0, t = 3.0;
   for (int k = 0; k < 3000; ++k) x = rk4_free(mp, x, 1e-3, g);
   const RigidState e = RigidState::from_vector(x);
   const Vec3 expected = s.p_n + v0_n * t + 0.5 * Vec3(0, 0, g) * t * t;

@@ -136,7 +136,7 @@ TEST(Sensors, PendulousInclinometerSensesTheSpecificForce) {
   const Euler e{-0.4, 0.25, 1.0};
   t.state.q_nb = quaternion_from_euler(e);
   // At rest the accelerometers read f_b = C_bn (0 - g_n): the pendulum finds the true roll/pitch.
-  t.specific_force = t.state.q_nb.toRotationMatrix().transpose() * Vec3(0, 0, -9.80665);
+  t.specific_force = t.state.q_nb.toRotationMatrix().transpose() * Vec3(0, 0, -heliest::g0);
   std::vector<SensorSample> out;
   s.sample(t, out);
   const auto* inc = std::get_if<InclinometerSample>(&out.front());
@@ -146,10 +146,10 @@ TEST(Sensors, PendulousInclinometerSensesTheSpecificForce) {
   // A 3 m/s^2 forward acceleration tilts the apparent vertical: pitch reads atan2(3, g) more.
   SensorSuite s2(c, 1);
   SensorTruth level;
-  level.specific_force = Vec3(3.0, 0, -9.80665);
+  level.specific_force = Vec3(3.0, 0, -heliest::g0);
   out.clear();
   s2.sample(level, out);
-  EXPECT_NEAR(std::get<InclinometerSample>(out.front()).pitch, std::atan2(3.0, 9.80665), 1e-12);
+  EXPECT_NEAR(std::get<InclinometerSample>(out.front()).pitch, std::atan2(3.0, heliest::g0), 1e-12);
 }
 
 TEST(Sensors, ImuIncrementsIntegrateTheTrueMotion) {

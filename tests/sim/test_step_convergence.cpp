@@ -12,7 +12,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 struct Track {
   std::vector<Vec3> p, att;

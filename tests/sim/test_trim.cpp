@@ -40,8 +40,8 @@ double quantity(const TrimResult& r, const std::string& q, double tail_twist) {
   if (q == "theta_1s") return r.controls(1);
   if (q == "theta_1c") return r.controls(2);
   if (q == "theta_p") return r.controls(3) + tail_twist;  // the table as the tip pitch (docs/simulator.md)
-  if (q == "phi_deg") return r.attitude.phi / units::kDegree;
-  return r.attitude.theta / units::kDegree;  // theta_deg
+  if (q == "phi_deg") return r.attitude.phi / heliest::deg;
+  return r.attitude.theta / heliest::deg;  // theta_deg
 }
 
 // Tolerance for one table point: the (0.01 rad collective and cyclics, 0.02 rad tail rotor,
@@ -102,7 +102,7 @@ TEST(Trim, HoverBalancesWeight) {
   EXPECT_NEAR(f_n.x(), 0.0, 1e-6 * w);
   EXPECT_NEAR(f_n.y(), 0.0, 1e-6 * w);
   // Momentum theory, independently: the ideal hover inflow sqrt(T / (2 rho A)) for the rotor's thrust.
-  const double area = units::kPi * std::pow(m.parameters().main_rotor.radius, 2);
+  const double area = heliest::pi * std::pow(m.parameters().main_rotor.radius, 2);
   const double vi = std::sqrt(r.loads.main_rotor.thrust / (2 * 1.225 * area));
   EXPECT_NEAR(r.loads.main_rotor.inflow, vi, 1e-6 * vi);
   // The rotor carries the weight plus the fuselage and tail download in its wash: within 4 %.

@@ -19,13 +19,15 @@ struct Euler {
   Scalar psi = Scalar(0);
 };
 
-/// Wraps an angle into [-pi, pi).
+/// The one angle wrap of heliest (library, simulator, tools): a wrapped into [-pi, pi), where pi is
+/// Scalar(heliest::pi) (so +pi maps to -pi, and -pi stays). The result is congruent to a modulo
+/// 2 pi exactly, without rounding (std::remainder is exact), so an angle already inside is returned
+/// unchanged, bit for bit, however small or near +-pi. NaN stays NaN; an infinity gives NaN.
 template <typename Scalar>
 Scalar wrap_pi(Scalar a) {
-  const Scalar pi = Scalar(heliest::pi), two_pi = Scalar(2 * heliest::pi);
-  a = std::fmod(a + pi, two_pi);
-  if (a < Scalar(0)) a += two_pi;
-  return a - pi;
+  const Scalar two_pi = Scalar(heliest::two_pi), pi = two_pi / Scalar(2);
+  a = std::remainder(a, two_pi);  // in [-pi, pi]
+  return a >= pi ? a - two_pi : a;
 }
 
 /// The JPL quaternion of an attitude given as Euler angles: q = q_x(phi) (x) q_y(theta) (x) q_z(psi),

@@ -26,7 +26,7 @@ struct GuidanceConfig {
   double kp = 0.1;   // 1/s
   double kv = 0.5;   // 1/s
   double ki = 0.08;  // 1/s^2
-  double max_tilt = 20.0 * 3.14159265358979323846 / 180.0;  // rad: |command - hover trim| per axis
+  double max_tilt = 20.0 * heliest::deg;  // rad: |command - hover trim| per axis
 };
 
 // Empty when the configuration is possible; else what is wrong ("; "-terminated items).

@@ -33,7 +33,7 @@ struct Loads {
 
 class Model {
  public:
-  explicit Model(const ModelParameters& p = a109(), double gravity = 9.80665);
+  explicit Model(const ModelParameters& p = a109(), double gravity = heliest::g0);
 
   const ModelParameters& parameters() const { return p_; }
   const MassProperties& mass_properties() const { return mp_; }

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "heliest/math/euler.hpp"
+
 namespace heliest_sim {
 
 using Vec3 = Eigen::Vector3d;
@@ -27,16 +29,9 @@ struct RigidState {
   static RigidState from_vector(const StateVector& x);
 };
 
-struct Euler {
-  double phi = 0, theta = 0, psi = 0;  // roll, pitch, yaw (rad)
-};
-
-// Angle wrapped to (-pi, pi].
-inline double wrap_pi(double a) {
-  constexpr double kPi = 3.14159265358979323846;
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
+// Roll phi, pitch theta, yaw psi (rad): the library's Euler angles (same order and convention);
+// angles are wrapped with heliest::wrap_pi, into [-pi, pi).
+using Euler = heliest::Euler<double>;
 
 Eigen::Quaterniond quaternion_from_euler(const Euler& e);
 Euler euler_from_quaternion(const Eigen::Quaterniond& q);

@@ -32,8 +32,8 @@ struct ScenarioConfig {
   double log_rate = 100.0;      // Hz
   SensorConfig sensors;
   // Commands (the paper's): theta, phi, psi (rad), h (m), reached by a smooth step.
-  double theta_cmd = 20.0 * 3.14159265358979323846 / 180.0;
-  double phi_cmd = -30.0 * 3.14159265358979323846 / 180.0;
+  double theta_cmd = 20.0 * heliest::deg;
+  double phi_cmd = -30.0 * heliest::deg;
   double psi_cmd = 0.0;
   double h_cmd = 0.0;
   double step_start = 0.5, step_duration = 1.5;  // s

@@ -52,8 +52,10 @@ struct SensorConfig {
   double gps_latency = 0.0;  // s, arrival - validity
   // Gyro (Systron Donner QRS11-100-420, the paper's values): rate white noise sigma_r and rate random
   // walk sigma_w; 0.009 (deg/s)/sqrt(Hz) and 0.0005012 (deg/s)/sqrt(s), in rad.
-  double sigma_r = 0.009 * 3.14159265358979323846 / 180.0;       // rad/s/sqrt(Hz)
-  double sigma_w = 0.0005012 * 3.14159265358979323846 / 180.0;   // rad/s/sqrt(s)
+  // (0.009 pi / 180, not 0.009 deg: the two differ in the last bit, and the seeded runs of
+  // docs/results.md were made with this one)
+  double sigma_r = 0.009 * heliest::pi / 180.0;  // rad/s/sqrt(Hz)
+  double sigma_w = 0.0005012 * heliest::deg;     // rad/s/sqrt(s)
   Vec3 gyro_initial_bias = Vec3::Zero();                          // rad/s
   double sigma_q = 0.05;       // accelerometer white noise, m/s/sqrt(s) (velocity random walk)
   double sigma_attitude = 0.01;  // compass and inclinometers, rad per sample

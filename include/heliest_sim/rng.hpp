@@ -1,10 +1,18 @@
 // Seeded, bit-reproducible random numbers: xoshiro256** (Blackman & Vigna) seeded through
 // splitmix64, uniforms from the top 53 bits, normals by the Box-Muller transform. Written out here
 // because std::normal_distribution is not specified identically across standard libraries.
+//
+// The one random-number generator of heliest: the simulator's sensor noise, the tests, the tools
+// and the fuzzers all draw from it. It lives beside the library's headers (include/, on the include
+// path of heliest::heliest) so that anything can use it without linking the simulator; it is not
+// part of the installed estimation library. Its streams are fixed: seeded results (the simulator's
+// runs, docs/results.md) depend on every bit of them.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+
+#include "heliest/common/constants.hpp"
 
 namespace heliest_sim {
 
@@ -46,7 +54,7 @@ class Rng {
       return spare_;
     }
     const double r = std::sqrt(-2.0 * std::log(uniform()));
-    const double a = 6.283185307179586 * uniform();
+    const double a = heliest::two_pi * uniform();
     spare_ = r * std::sin(a);
     has_spare_ = true;
     return r * std::cos(a);
