@@ -20,7 +20,10 @@ add_library(heliest_sim STATIC
 add_library(heliest::sim ALIAS heliest_sim)
 target_include_directories(heliest_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
-target_link_libraries(heliest_sim PUBLIC heliest::heliest Eigen3::Eigen Threads::Threads PRIVATE heliest_project_flags)
+# The command lines (src/cli.cpp, the programs): CLI11, header-only (Debian libcli11-dev).
+find_package(CLI11 CONFIG REQUIRED)
+target_link_libraries(heliest_sim PUBLIC heliest::heliest Eigen3::Eigen Threads::Threads
+                      PRIVATE CLI11::CLI11 heliest_project_flags)
 target_compile_features(heliest_sim PUBLIC cxx_std_17)
 
 add_executable(heliest-sim app/heliest_sim.cpp)
@@ -34,7 +37,7 @@ if(TARGET heliest::can_io)
 endif()
 # The Monte Carlo of the paper's scenario (the accuracy and consistency tables of docs/results.md).
 add_executable(heliest-results app/heliest_results.cpp)
-target_link_libraries(heliest-results PRIVATE heliest::sim heliest_project_flags)
+target_link_libraries(heliest-results PRIVATE heliest::sim CLI11::CLI11 heliest_project_flags)
 install(TARGETS heliest-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Real-time factor of the paper's scenario (Google Benchmark), when available.

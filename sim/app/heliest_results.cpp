@@ -12,25 +12,15 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "heliest_sim/cli.hpp"
 #include "heliest_sim/monte_carlo.hpp"
+#include "heliest_sim/parse.hpp"
 
 using namespace heliest_sim;
 
 namespace {
-
-void usage(std::ostream& os) {
-  os << "usage: heliest-results [options]   Monte Carlo of the paper's scenario (tables on stdout)\n"
-        "  --seeds N           seeds per feedback source (default 50)\n"
-        "  --first-seed N      seeds N, N+1, ... (default 1)\n"
-        "  --sources LIST      comma-separated feedback sources (default truth,sensors,estimator,dead_reckoning)\n"
-        "  --settle S          errors and NEES/NIS from t = S on (default 100)\n"
-        "  --threads N         worker threads (default: one per core); results do not depend on it\n"
-        "  --json FILE         summaries, settings and seeds as JSON\n"
-        "  --runs-csv FILE     every run's figures as CSV\n"
-        "  any heliest-sim scenario option (--duration, --step-start, --align, --sigma-gps, ...);\n"
-        "  defaults: the paper's step after a 200 s hover (--step-start 200 --duration 204.5), --align truth\n";
-}
 
 bool write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
@@ -98,69 +88,69 @@ void print_tables(const MonteCarloConfig& c, const MonteCarloResult& r) {
   }
 }
 
-bool parse_uint(const std::string& s, unsigned long long& v) {
-  if (s.empty() || s[0] == '-') return false;
-  char* end = nullptr;
-  v = std::strtoull(s.c_str(), &end, 10);
-  return end && *end == '\0';
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   MonteCarloConfig c = paper_monte_carlo();
-  std::string json, csv, err;
+  std::string json, csv;
   CliOptions scenario;
   scenario.scenario = c.scenario;
-  std::vector<std::string> sim_args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help") {
-      usage(std::cout);
-      return 0;
-    }
-    const bool own = a == "--seeds" || a == "--first-seed" || a == "--sources" || a == "--settle" ||
-                     a == "--threads" || a == "--json" || a == "--runs-csv";
-    if (!own) {
-      sim_args.push_back(a);
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::cerr << "heliest-results: " << a << " needs a value\n";
-      return 2;
-    }
-    const std::string v = argv[++i];
-    unsigned long long n = 0;
-    bool ok = true;
-    if (a == "--seeds") ok = parse_uint(v, n) && n > 0 && n < 1000000, c.seeds = static_cast<int>(n);
-    else if (a == "--first-seed") ok = parse_uint(v, n), c.first_seed = n;
-    else if (a == "--threads") ok = parse_uint(v, n) && n < 1024, c.threads = static_cast<unsigned>(n);
-    else if (a == "--json") json = v;
-    else if (a == "--runs-csv") csv = v;
-    else if (a == "--settle") {
-      char* end = nullptr;
-      c.settle = std::strtod(v.c_str(), &end);
-      ok = end && *end == '\0' && std::isfinite(c.settle) && c.settle >= 0;
-    } else {
-      c.feedbacks.clear();
-      std::stringstream ss(v);
-      std::string name;
-      while (ok && std::getline(ss, name, ',')) {
-        FeedbackSource f;
-        ok = parse_feedback(name, f);
-        c.feedbacks.push_back(f);
-      }
-      ok = ok && !c.feedbacks.empty();
-    }
-    if (!ok) {
-      std::cerr << "heliest-results: " << a << ": '" << v << "' is not valid (see --help)\n";
-      return 2;
-    }
-  }
-  if (!parse_cli(sim_args, scenario, err)) {
-    std::cerr << "heliest-results: " << err << "\n";
+  CLI::App app("heliest-results: the Monte Carlo of the paper's scenario (tables on standard output). Takes\n"
+               "every heliest-sim scenario option too; defaults: the paper's step after a 200 s hover\n"
+               "(--step-start 200 --duration 204.5), --align truth.",
+               "heliest-results");
+  const char* mc = "Monte Carlo";
+  std::uint64_t seeds = static_cast<std::uint64_t>(c.seeds), threads = c.threads;
+  app.add_option("--seeds", seeds, "seeds per feedback source (default 50)")
+      ->type_name("N")
+      ->group(mc)
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{999999}));
+  app.add_option("--first-seed", c.first_seed, "seeds N, N+1, ... (default 1)")->type_name("N")->group(mc);
+  app.add_option_function<std::string>(
+         "--sources",
+         [&](const std::string& v) {
+           c.feedbacks.clear();
+           std::stringstream ss(v);
+           std::string name;
+           while (std::getline(ss, name, ',')) {
+             FeedbackSource f;
+             if (!parse_feedback(name, f))
+               throw CLI::ValidationError("--sources: '" + name +
+                                          "' is not one of truth, sensors, estimator, dead_reckoning");
+             c.feedbacks.push_back(f);
+           }
+           if (c.feedbacks.empty()) throw CLI::ValidationError("--sources: no source given");
+         },
+         "comma-separated feedback sources (default truth,sensors,estimator,dead_reckoning)")
+      ->type_name("LIST")
+      ->group(mc);
+  app.add_option_function<std::string>(
+         "--settle",
+         [&](const std::string& v) {
+           if (!parse_finite(v, c.settle) || c.settle < 0)
+             throw CLI::ValidationError("--settle: '" + v + "' is not a number >= 0");
+         },
+         "errors and NEES/NIS from t = S on (default 100)")
+      ->type_name("S")
+      ->group(mc);
+  app.add_option("--threads", threads, "worker threads (default 0: one per core); results do not depend on it")
+      ->type_name("N")
+      ->group(mc)
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1023}));
+  app.add_option("--json", json, "summaries, settings and seeds as JSON")->type_name("FILE")->group(mc);
+  app.add_option("--runs-csv", csv, "every run's figures as CSV")->type_name("FILE")->group(mc);
+  add_scenario_options(app, scenario, /*scenario_only=*/true);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "heliest-results: " << e.what() << "\n(run heliest-results --help for the options)\n";
     return 2;
   }
+  c.seeds = static_cast<int>(seeds);
+  c.threads = static_cast<unsigned>(threads);
   c.scenario = scenario.scenario;
   const std::string bad = validate(c.scenario);
   if (!bad.empty()) {

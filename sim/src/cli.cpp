@@ -1,232 +1,249 @@
 #include "heliest_sim/cli.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <ostream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 #include "heliest_sim/parse.hpp"
 
 namespace heliest_sim {
-
 namespace {
-bool fail_empty(const std::string& key, std::string& error) {
-  error = "--" + key + " needs a value";
+
+// How one option's value is applied: false with a message naming the option when malformed.
+using Apply = bool (*)(const std::string& key, const std::string& value, CliOptions& o, std::string& err);
+
+// One option: its long flag (without "--") is also its scenario-file key.
+struct Spec {
+  const char* name;
+  const char* value;  // what the value is, for --help; nullptr: a switch (no value on the command line)
+  const char* group;
+  const char* help;
+  Apply apply;
+  bool sim_only = false;  // heliest-sim's alone (trim, outputs), not a scenario setting heliest-results takes
+};
+
+bool fail(std::string& err, const std::string& key, const std::string& value, const std::string& want) {
+  err = "--" + key + ": '" + value + "' is not " + want;
   return false;
 }
-}  // namespace
 
-namespace {
+bool number(const std::string& key, const std::string& value, double& target, double scale, std::string& err) {
+  double d = 0;
+  if (!parse_finite(value, d)) return fail(err, key, value, "a number");
+  target = d * scale;
+  return true;
+}
+
+bool integer(const std::string& key, const std::string& value, std::uint64_t& target, std::string& err) {
+  return parse_u64(value, target) || fail(err, key, value, "a non-negative integer");
+}
+
+bool text(const std::string& key, const std::string& value, std::string& target, std::string& err) {
+  if (value.empty()) {
+    err = "--" + key + " needs a value";
+    return false;
+  }
+  target = value;
+  return true;
+}
+
+// A number option: FIELD of CliOptions, the value times SCALE.
+#define HELIEST_NUMBER(field, scale)                                                  \
+  [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {     \
+    return number(k, v, o.field, scale, e);                                           \
+  }
 
 constexpr double kDeg = heliest::deg;
+constexpr const char* kRun = "Scenario";
+constexpr const char* kSensors = "Sensors (sensors.hpp)";
+constexpr const char* kOutput = "Output";
+constexpr const char* kLong = "Long flights (guidance.hpp)";
+constexpr const char* kFaults = "Faults (faults.hpp; --fault repeats, as do 'fault = SPEC' lines)";
 
-bool to_double(const std::string& s, double& v) { return parse_finite(s, v); }
+const Spec kSpecs[] = {
+    {"trim", "SPEED", kRun, "print the level-flight trim at SPEED m/s as CSV and exit",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       double s = 0;
+       if (!number(k, v, s, 1.0, e)) return false;
+       o.trim_speed = s;
+       return true;
+     }, true},
+    {"duration", "S", kRun, "run length (default 5 s)", HELIEST_NUMBER(scenario.duration, 1.0)},
+    {"dt", "S", kRun, "fixed RK4 step (default 0.002 s)", HELIEST_NUMBER(scenario.dt, 1.0)},
+    {"seed", "N", kRun, "random seed (default 1)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       return integer(k, v, o.scenario.seed, e);
+     }},
+    {"feedback", "SRC", kRun, "truth | sensors | estimator | dead_reckoning (default truth)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       return parse_feedback(v, o.scenario.feedback) ||
+              fail(e, k, v, "one of truth, sensors, estimator, dead_reckoning");
+     }},
+    {"align", "HOW", kRun,
+     "estimator start: sensors (aligns from the first samples, default) or truth (filters and dead reckoning "
+     "start at the true state)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       return parse_alignment(v, o.scenario.alignment) || fail(e, k, v, "one of sensors, truth");
+     }},
+    {"theta-cmd", "DEG", kRun, "pitch command (default 20)", HELIEST_NUMBER(scenario.theta_cmd, kDeg)},
+    {"phi-cmd", "DEG", kRun, "roll command (default -30)", HELIEST_NUMBER(scenario.phi_cmd, kDeg)},
+    {"psi-cmd", "DEG", kRun, "yaw command (default 0)", HELIEST_NUMBER(scenario.psi_cmd, kDeg)},
+    {"h-cmd", "M", kRun, "height command (default 0)", HELIEST_NUMBER(scenario.h_cmd, 1.0)},
+    {"step-start", "S", kRun, "start of the smooth step (default 0.5)", HELIEST_NUMBER(scenario.step_start, 1.0)},
+    {"step-duration", "S", kRun, "length of the smooth step (default 1.5)",
+     HELIEST_NUMBER(scenario.step_duration, 1.0)},
+    {"control-rate", "HZ", kRun, "controller rate (default 100)", HELIEST_NUMBER(scenario.control_rate, 1.0)},
+    {"log-rate", "HZ", kRun, "time-series rate (default 100)", HELIEST_NUMBER(scenario.log_rate, 1.0)},
+    {"imu-rate", "HZ", kSensors, "IMU rate (default 100)", HELIEST_NUMBER(scenario.sensors.imu_rate, 1.0)},
+    {"inclinometer-rate", "HZ", kSensors, "inclinometer rate (default 10)",
+     HELIEST_NUMBER(scenario.sensors.inclinometer_rate, 1.0)},
+    {"compass-rate", "HZ", kSensors, "compass rate (default 10)", HELIEST_NUMBER(scenario.sensors.compass_rate, 1.0)},
+    {"gps-rate", "HZ", kSensors, "GPS rate (default 1)", HELIEST_NUMBER(scenario.sensors.gps_rate, 1.0)},
+    {"gps-latency", "S", kSensors, "GPS arrival delay (default 0)", HELIEST_NUMBER(scenario.sensors.gps_latency, 1.0)},
+    {"sigma-r", "R", kSensors, "gyro rate noise, (deg/s)/sqrt(Hz) (default 0.009)",
+     HELIEST_NUMBER(scenario.sensors.sigma_r, kDeg)},
+    {"sigma-w", "W", kSensors, "gyro bias random walk, (deg/s)/sqrt(s) (default 0.0005012)",
+     HELIEST_NUMBER(scenario.sensors.sigma_w, kDeg)},
+    {"gyro-bias", "X,Y,Z", kSensors, "initial gyro bias, deg/s (default 0,0,0)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       Vec3 b;
+       if (!parse_vec3(v, b)) return fail(e, k, v, "X,Y,Z");
+       o.scenario.sensors.gyro_initial_bias = b * kDeg;
+       return true;
+     }},
+    {"sigma-q", "Q", kSensors, "accelerometer noise, m/s/sqrt(s) (default 0.05)",
+     HELIEST_NUMBER(scenario.sensors.sigma_q, 1.0)},
+    {"sigma-attitude", "S", kSensors, "compass and inclinometer noise, rad (default 0.01)",
+     HELIEST_NUMBER(scenario.sensors.sigma_attitude, 1.0)},
+    {"sigma-gps", "S", kSensors, "GPS position noise, m (default 0.07)", HELIEST_NUMBER(scenario.sensors.sigma_gps, 1.0)},
+    {"pendulous", nullptr, kSensors, "inclinometers sense the direction of specific force",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       InclinometerMode& m = o.scenario.sensors.inclinometer_mode;
+       if (v == "true" || v == "1" || v == "yes") m = InclinometerMode::kPendulous;
+       else if (v == "false" || v == "0" || v == "no") m = InclinometerMode::kAttitude;
+       else return fail(e, k, v, "true/false");
+       return true;
+     }},
+    {"guidance", "legs|off", kLong,
+     "legs: a position-velocity outer loop flies hover and cruise legs (a square: north, east, south, west) "
+     "instead of the step (default off)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       if (v != "legs" && v != "off") return fail(e, k, v, "one of legs, off");
+       o.scenario.guidance.enabled = v == "legs";
+       return true;
+     }},
+    {"hover-leg", "S", kLong, "hover leg (default 300)", HELIEST_NUMBER(scenario.guidance.hover_leg, 1.0)},
+    {"cruise-leg", "S", kLong, "cruise leg (default 300)", HELIEST_NUMBER(scenario.guidance.cruise_leg, 1.0)},
+    {"cruise-speed", "M/S", kLong, "cruise speed (default 10)", HELIEST_NUMBER(scenario.guidance.cruise_speed, 1.0)},
+    {"fault", "SPEC", kFaults,
+     "outage:SENSOR:START:END | stuck:SENSOR:START:END (SENSOR imu|inclinometer|compass|gps); "
+     "spike:SENSOR:TIME:SIZE (one sample off by SIZE: deg, gps m, imu deg/s); bias:gyro:TIME:X,Y,Z (gyro bias "
+     "step, deg/s)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       Fault f;
+       if (!parse_fault(v, f, e)) {
+         e = "--" + k + ": " + e;
+         return false;
+       }
+       o.scenario.faults.faults.push_back(f);
+       return true;
+     }},
+    {"can-drop", "P", kFaults, "drop each captured frame with probability P",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       if (parse_probability(v, o.scenario.faults.can.drop, e)) return true;
+       e = "--" + k + ": " + e;
+       return false;
+     }},
+    {"can-corrupt", "P", kFaults, "corrupt (one bit) each captured frame with probability P",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       if (parse_probability(v, o.scenario.faults.can.corrupt, e)) return true;
+       e = "--" + k + ": " + e;
+       return false;
+     }},
+    {"can-fault-seed", "N", kFaults, "seed of the frame faults (default 1)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       return integer(k, v, o.scenario.faults.can.seed, e);
+     }},
+    {"out", "FILE", kOutput, "time series CSV (default '-': standard output)",
+     [](const std::string&, const std::string& v, CliOptions& o, std::string&) {
+       o.out = v;
+       return true;
+     }, true},
+    {"samples", "FILE", kOutput, "every sensor sample as CSV",
+     [](const std::string&, const std::string& v, CliOptions& o, std::string&) {
+       o.samples_out = v;
+       return true;
+     }, true},
+    {"capture", "FILE", kOutput,
+     "every sensor sample as C-MIGITS-style CAN frames, a candump log (simulation clock; for canplayer and "
+     "heliest-run --log)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) { return text(k, v, o.capture, e); }, true},
+    {"origin", "LAT,LON,ALT", kOutput, "GPS origin of the capture, deg, deg, m (default 34.0205,-118.2856,60)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       Vec3 g;
+       if (!parse_vec3(v, g) || !(std::abs(g.x()) <= 90) || !(std::abs(g.y()) <= 180)) {
+         e = "--" + k + " wants LAT,LON,ALT in degrees and metres, got '" + v + "'";
+         return false;
+       }
+       o.origin_deg[0] = g.x(), o.origin_deg[1] = g.y(), o.origin_deg[2] = g.z();
+       return true;
+     }, true},
+    {"interface", "NAME", kOutput, "interface name in the capture (default can0)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       return text(k, v, o.capture_interface, e);
+     }, true},
+};
 
-bool to_u64(const std::string& s, std::uint64_t& v) {
-  if (s.empty() || s[0] == '-') return false;
-  char* end = nullptr;
-  errno = 0;
-  v = std::strtoull(s.c_str(), &end, 10);
-  return errno == 0 && end && *end == '\0';
+#undef HELIEST_NUMBER
+
+const Spec* find_spec(const std::string& key) {
+  for (const Spec& s : kSpecs)
+    if (key == s.name) return &s;
+  return nullptr;
 }
 
-bool to_vec3(const std::string& s, Vec3& v) {
-  std::stringstream ss(s);
-  std::string a, b, c, rest;
-  if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',')) return false;
-  if (std::getline(ss, rest, ',')) return false;
-  return to_double(a, v.x()) && to_double(b, v.y()) && to_double(c, v.z());
+// A help text folded to lines of at most 72 characters (CLI11 indents the continuation lines under
+// the first, after its 30-column option column).
+std::string fold(const std::string& help) {
+  std::string out, line, word;
+  std::istringstream words(help);
+  while (words >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > 72) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  return out + line;
 }
 
-// Flags taking no value.
-bool is_switch(const std::string& k) { return k == "help" || k == "pendulous"; }
+std::string trim(const std::string& t) {
+  const auto a = t.find_first_not_of(" \t\r");
+  const auto b = t.find_last_not_of(" \t\r");
+  return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+}
+
+// heliest-sim's own application: the table, --scenario and the usage text.
+void make_app(CLI::App& app, CliOptions& o) {
+  app.description(
+      "heliest-sim: runs the paper's scenario (CSV time series on standard output), or prints the\n"
+      "level-flight trim (--trim SPEED). Every option can also be a 'key = value' line of a scenario\n"
+      "file (--scenario FILE); options apply in the order given.");
+  add_scenario_options(app, o);
+}
 
 }  // namespace
 
-void print_usage(std::ostream& os) {
-  os << "usage: heliest-sim [options]            run the paper's scenario, CSV time series on stdout\n"
-        "       heliest-sim --trim SPEED           print the level-flight trim at SPEED m/s as CSV\n"
-        "options (also as 'key = value' lines in a scenario file):\n"
-        "  --scenario FILE        read options from FILE\n"
-        "  --duration S           run length (default 5 s)\n"
-        "  --dt S                 fixed RK4 step (default 0.002 s)\n"
-        "  --seed N               random seed (default 1)\n"
-        "  --feedback SRC         truth | sensors | estimator | dead_reckoning (default truth)\n"
-        "  --align HOW            estimator start: sensors (aligns from the first samples, default)\n"
-        "                         or truth (filters and dead reckoning start at the true state)\n"
-        "  --theta-cmd DEG --phi-cmd DEG --psi-cmd DEG --h-cmd M   commands (default 20, -30, 0, 0)\n"
-        "  --step-start S --step-duration S                       smooth step timing (0.5, 1.5)\n"
-        "  --control-rate HZ --log-rate HZ                         (100, 100)\n"
-        "  --imu-rate HZ --inclinometer-rate HZ --compass-rate HZ --gps-rate HZ   (100, 10, 10, 1)\n"
-        "  --gps-latency S        GPS arrival delay (default 0)\n"
-        "  --sigma-r R --sigma-w W  gyro noise, (deg/s)/sqrt(Hz) and (deg/s)/sqrt(s) (0.009, 0.0005012)\n"
-        "  --gyro-bias X,Y,Z      initial gyro bias, deg/s (default 0,0,0)\n"
-        "  --sigma-q Q            accelerometer noise, m/s/sqrt(s) (0.05)\n"
-        "  --sigma-attitude S     compass and inclinometers, rad (0.01)\n"
-        "  --sigma-gps S          GPS position, m (0.07)\n"
-        "  --pendulous            inclinometers sense the direction of specific force\n"
-        "  --out FILE             time series CSV (default: standard output)\n"
-        "  --samples FILE         every sensor sample as CSV\n"
-        "  --capture FILE         every sensor sample as C-MIGITS-style CAN frames, a candump log\n"
-        "                         (simulation clock; for canplayer and heliest-run --log)\n"
-        "  --origin LAT,LON,ALT   GPS origin of the capture, deg, deg, m (34.0205,-118.2856,60)\n"
-        "  --interface NAME       interface name in the capture (can0)\n"
-        "long flights (sim/include/heliest_sim/guidance.hpp):\n"
-        "  --guidance legs|off    legs: a position-velocity outer loop flies hover and cruise legs\n"
-        "                         (a square: north, east, south, west) instead of the step (off)\n"
-        "  --hover-leg S --cruise-leg S --cruise-speed M/S          legs (300, 300, 10)\n"
-        "faults (faults.hpp; --fault repeats, as do 'fault = SPEC' lines):\n"
-        "  --fault outage:SENSOR:START:END | stuck:SENSOR:START:END   SENSOR imu|inclinometer|compass|gps\n"
-        "  --fault spike:SENSOR:TIME:SIZE   one sample off by SIZE (deg, gps m, imu deg/s)\n"
-        "  --fault bias:gyro:TIME:X,Y,Z     gyro bias step, deg/s\n"
-        "  --can-drop P --can-corrupt P      drop / corrupt (one bit) each captured frame with probability P\n"
-        "  --can-fault-seed N                seed of the frame faults (default 1)\n";
-}
-
 bool apply_option(const std::string& key, const std::string& value, CliOptions& o, std::string& err) {
-  ScenarioConfig& c = o.scenario;
-  SensorConfig& s = c.sensors;
-  double d = 0;
-  auto num = [&](double& target, double scale = 1.0) {
-    if (!to_double(value, d)) {
-      err = "--" + key + ": '" + value + "' is not a number";
-      return false;
-    }
-    target = d * scale;
-    return true;
-  };
-  if (key == "duration") return num(c.duration);
-  if (key == "dt") return num(c.dt);
-  if (key == "seed") {
-    if (!to_u64(value, c.seed)) {
-      err = "--seed: '" + value + "' is not a non-negative integer";
-      return false;
-    }
-    return true;
+  const Spec* s = find_spec(key);
+  if (!s) {
+    err = "unknown option '" + key + "'";
+    return false;
   }
-  if (key == "feedback") {
-    if (!parse_feedback(value, c.feedback)) {
-      err = "--feedback: '" + value + "' is not one of truth, sensors, estimator, dead_reckoning";
-      return false;
-    }
-    return true;
-  }
-  if (key == "align") {
-    if (!parse_alignment(value, c.alignment)) {
-      err = "--align: '" + value + "' is not one of sensors, truth";
-      return false;
-    }
-    return true;
-  }
-  if (key == "theta-cmd") return num(c.theta_cmd, kDeg);
-  if (key == "phi-cmd") return num(c.phi_cmd, kDeg);
-  if (key == "psi-cmd") return num(c.psi_cmd, kDeg);
-  if (key == "h-cmd") return num(c.h_cmd);
-  if (key == "step-start") return num(c.step_start);
-  if (key == "step-duration") return num(c.step_duration);
-  if (key == "control-rate") return num(c.control_rate);
-  if (key == "log-rate") return num(c.log_rate);
-  if (key == "imu-rate") return num(s.imu_rate);
-  if (key == "inclinometer-rate") return num(s.inclinometer_rate);
-  if (key == "compass-rate") return num(s.compass_rate);
-  if (key == "gps-rate") return num(s.gps_rate);
-  if (key == "gps-latency") return num(s.gps_latency);
-  if (key == "sigma-r") return num(s.sigma_r, kDeg);
-  if (key == "sigma-w") return num(s.sigma_w, kDeg);
-  if (key == "sigma-q") return num(s.sigma_q);
-  if (key == "sigma-attitude") return num(s.sigma_attitude);
-  if (key == "sigma-gps") return num(s.sigma_gps);
-  if (key == "gyro-bias") {
-    Vec3 b;
-    if (!to_vec3(value, b)) {
-      err = "--gyro-bias: '" + value + "' is not X,Y,Z";
-      return false;
-    }
-    s.gyro_initial_bias = b * kDeg;
-    return true;
-  }
-  if (key == "pendulous") {
-    if (value == "true" || value == "1" || value == "yes") s.inclinometer_mode = InclinometerMode::kPendulous;
-    else if (value == "false" || value == "0" || value == "no") s.inclinometer_mode = InclinometerMode::kAttitude;
-    else {
-      err = "pendulous: '" + value + "' is not true/false";
-      return false;
-    }
-    return true;
-  }
-  // Guidance (long flights).
-  GuidanceConfig& g = c.guidance;
-  if (key == "guidance") {
-    if (value != "legs" && value != "off") {
-      err = "--guidance: '" + value + "' is not one of legs, off";
-      return false;
-    }
-    g.enabled = value == "legs";
-    return true;
-  }
-  if (key == "hover-leg") return num(g.hover_leg);
-  if (key == "cruise-leg") return num(g.cruise_leg);
-  if (key == "cruise-speed") return num(g.cruise_speed);
-  if (key == "out") {
-    o.out = value;
-    return true;
-  }
-  if (key == "samples") {
-    o.samples_out = value;
-    return true;
-  }
-  if (key == "capture") {
-    if (value.empty()) return fail_empty(key, err);
-    o.capture = value;
-    return true;
-  }
-  if (key == "interface") {
-    if (value.empty()) return fail_empty(key, err);
-    o.capture_interface = value;
-    return true;
-  }
-  if (key == "origin") {
-    double lat = 0, lon = 0, alt = 0;
-    char extra = 0;
-    if (std::sscanf(value.c_str(), "%lf,%lf,%lf%c", &lat, &lon, &alt, &extra) != 3 || !(std::abs(lat) <= 90) ||
-        !(std::abs(lon) <= 180) || !std::isfinite(alt)) {
-      err = "--origin wants LAT,LON,ALT in degrees and metres, got '" + value + "'";
-      return false;
-    }
-    o.origin_deg[0] = lat, o.origin_deg[1] = lon, o.origin_deg[2] = alt;
-    return true;
-  }
-  if (key == "fault") {
-    Fault f;
-    if (!parse_fault(value, f, err)) return false;
-    c.faults.faults.push_back(f);
-    return true;
-  }
-  if (key == "can-drop" || key == "can-corrupt") {
-    if (!parse_probability(value, key == "can-drop" ? c.faults.can.drop : c.faults.can.corrupt, err)) {
-      err = "--" + key + ": " + err;
-      return false;
-    }
-    return true;
-  }
-  if (key == "can-fault-seed") {
-    if (!to_u64(value, c.faults.can.seed)) {
-      err = "--can-fault-seed: '" + value + "' is not a non-negative integer";
-      return false;
-    }
-    return true;
-  }
-  if (key == "trim") {
-    double v = 0;
-    if (!num(v)) return false;
-    o.trim_speed = v;
-    return true;
-  }
-  err = "unknown option '" + key + "'";
-  return false;
+  return s->apply(key, value, o, err);
 }
 
 bool read_scenario_file(const std::string& path, CliOptions& o, std::string& err) {
@@ -241,20 +258,17 @@ bool read_scenario_file(const std::string& path, CliOptions& o, std::string& err
     ++n;
     const auto hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
-    auto trim = [](std::string t) {
-      const auto a = t.find_first_not_of(" \t\r");
-      const auto b = t.find_last_not_of(" \t\r");
-      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
-    };
     line = trim(line);
     if (line.empty()) continue;
     const auto eq = line.find('=');
-    std::string key = trim(eq == std::string::npos ? line : line.substr(0, eq));
-    std::string value = eq == std::string::npos ? (is_switch(key) ? "true" : "") : trim(line.substr(eq + 1));
-    if (key == "scenario" || key == "help" || (eq == std::string::npos && !is_switch(key))) {
+    const std::string key = trim(eq == std::string::npos ? line : line.substr(0, eq));
+    const Spec* spec = find_spec(key);
+    const bool is_switch = spec && !spec->value;
+    if (key == "scenario" || key == "help" || (eq == std::string::npos && !is_switch)) {
       err = path + ":" + std::to_string(n) + ": expected 'key = value', got '" + line + "'";
       return false;
     }
+    const std::string value = eq == std::string::npos ? "true" : trim(line.substr(eq + 1));
     std::string e;
     if (!apply_option(key, value, o, e)) {
       err = path + ":" + std::to_string(n) + ": " + e;
@@ -264,37 +278,69 @@ bool read_scenario_file(const std::string& path, CliOptions& o, std::string& err
   return true;
 }
 
+void add_scenario_options(CLI::App& app, CliOptions& o, bool scenario_only) {
+  CliOptions* out = &o;
+  app.add_option_function<std::string>(
+         "--scenario",
+         [out](const std::string& path) {
+           std::string err;
+           if (!read_scenario_file(path, *out, err)) throw CLI::ValidationError(err);
+         },
+         "read options from FILE ('key = value' lines, '#' comments)")
+      ->type_name("FILE")
+      ->group(kRun)
+      ->trigger_on_parse()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  for (const Spec& s : kSpecs) {
+    if (scenario_only && s.sim_only) continue;
+    const std::string flag = std::string("--") + s.name;
+    const Spec* spec = &s;
+    if (!s.value) {
+      app.add_flag_function(
+             flag,
+             [out, spec](std::int64_t n) {
+               std::string err;
+               if (!spec->apply(spec->name, n > 0 ? "true" : "false", *out, err)) throw CLI::ValidationError(err);
+             },
+             fold(s.help))
+          ->group(s.group)
+          ->trigger_on_parse();
+      continue;
+    }
+    app.add_option_function<std::string>(
+           flag,
+           [out, spec](const std::string& v) {
+             std::string err;
+             if (!spec->apply(spec->name, v, *out, err)) throw CLI::ValidationError(err);
+           },
+           fold(s.help))
+        ->type_name(s.value)
+        ->group(s.group)
+        ->trigger_on_parse()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  }
+}
+
 bool parse_cli(const std::vector<std::string>& args, CliOptions& o, std::string& err) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a.rfind("--", 0) != 0 || a.size() < 3) {
-      err = "unexpected argument '" + a + "' (options start with --)";
-      return false;
-    }
-    std::string key = a.substr(2), value;
-    const auto eq = key.find('=');
-    if (eq != std::string::npos) {
-      value = key.substr(eq + 1);
-      key = key.substr(0, eq);
-    } else if (key == "help") {
-      o.help = true;
-      continue;
-    } else if (key == "pendulous") {
-      value = "true";
-    } else {
-      if (i + 1 >= args.size()) {
-        err = "--" + key + " needs a value";
-        return false;
-      }
-      value = args[++i];
-    }
-    if (key == "scenario") {
-      if (!read_scenario_file(value, o, err)) return false;
-      continue;
-    }
-    if (!apply_option(key, value, o, err)) return false;
+  CLI::App app("heliest-sim", "heliest-sim");
+  make_app(app, o);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    o.help = true;
+  } catch (const CLI::ParseError& e) {
+    err = e.what();
+    return false;
   }
   return true;
+}
+
+void print_usage(std::ostream& os) {
+  CLI::App app("heliest-sim", "heliest-sim");
+  CliOptions o;
+  make_app(app, o);
+  os << app.help();
 }
 
 }  // namespace heliest_sim

@@ -129,9 +129,7 @@ bool parse_fault(const std::string& spec, Fault& f, std::string& err) {
       return true;
     }
     case FaultKind::kBiasJump: {
-      const std::vector<std::string> c = split(p[3], ',');
-      if (c.size() != 3 || !number(c[0], f.bias.x()) || !number(c[1], f.bias.y()) || !number(c[2], f.bias.z()))
-        return fail("bias '" + p[3] + "' is not X,Y,Z in deg/s");
+      if (!parse_vec3(p[3], f.bias)) return fail("bias '" + p[3] + "' is not X,Y,Z in deg/s");
       f.bias *= kDeg;
       f.end = f.start;
       return true;

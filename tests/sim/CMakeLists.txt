@@ -1,5 +1,10 @@
 # Simulator tests: each checks the model against an independent oracle (analytic solutions, the
 # report's trim table, quadrature, statistical bounds).
+# The support shared with the library, tools and tests: wrap_pi, the one RNG and the one number
+# parser. Linked without the simulator, as tests, tools and fuzzers use them.
+heliest_add_test(sim_support_test
+  SOURCES test_support_lib.cpp
+  LABELS sim)
 heliest_add_test(sim_model_test
   SOURCES test_rigid_body.cpp test_trim.cpp
   LIBS heliest::sim

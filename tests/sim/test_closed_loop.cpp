@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "heliest_sim/cli.hpp"
@@ -105,10 +108,16 @@ TEST(Cli, BadFlagsAndScenarioLinesNameTheProblem) {
   EXPECT_FALSE(parse_cli({"--no-such-flag", "1"}, o, err));
   EXPECT_NE(err.find("no-such-flag"), std::string::npos);
   EXPECT_FALSE(parse_cli({"--duration"}, o, err));
-  EXPECT_NE(err.find("needs a value"), std::string::npos);
+  EXPECT_NE(err.find("--duration"), std::string::npos) << err;
+  EXPECT_NE(err.find("missing"), std::string::npos) << err;
   EXPECT_FALSE(parse_cli({"--seed", "-3"}, o, err));
+  EXPECT_NE(err.find("--seed"), std::string::npos) << err;
   EXPECT_FALSE(parse_cli({"--duration", "5s"}, o, err));
-  EXPECT_NE(err.find("not a number"), std::string::npos);
+  EXPECT_NE(err.find("--duration: '5s' is not a number"), std::string::npos) << err;
+  EXPECT_FALSE(parse_cli({"--sigma-gps", "nan"}, o, err));
+  EXPECT_NE(err.find("--sigma-gps"), std::string::npos) << err;
+  EXPECT_FALSE(parse_cli({"stray"}, o, err));
+  EXPECT_NE(err.find("stray"), std::string::npos) << err;
   EXPECT_FALSE(parse_cli({"--feedback", "kalman"}, o, err));
   EXPECT_FALSE(parse_cli({"--align", "guess"}, o, err));
   EXPECT_NE(err.find("align"), std::string::npos);
@@ -120,6 +129,70 @@ TEST(Cli, BadFlagsAndScenarioLinesNameTheProblem) {
   EXPECT_NEAR(o.scenario.sensors.gyro_initial_bias.x(), 0.1 * kDeg, 1e-15);
   EXPECT_FALSE(parse_cli({"--scenario", "/nonexistent/scenario.txt"}, o, err));
   EXPECT_NE(err.find("cannot open"), std::string::npos);
+}
+
+// Options apply in the order given: a scenario file overrides the flags before it, and the flags
+// after it override the file; each value is the one the text says (oracle: the texts themselves).
+TEST(Cli, OptionsApplyInTheOrderGiven) {
+  const std::string path = testing::TempDir() + "order_scenario.txt";
+  {
+    std::ofstream f(path);
+    f << "# a comment\nduration = 7   # trailing comment\nseed = 11\npendulous\ntheta-cmd = 10\n";
+  }
+  CliOptions o;
+  std::string err;
+  ASSERT_TRUE(parse_cli({"--duration", "2", "--seed=3", "--scenario", path, "--seed", "4", "--origin", "10,20,30",
+                         "--out", "x.csv", "--interface=vcan1", "--trim", "12.5"},
+                        o, err))
+      << err;
+  EXPECT_EQ(o.scenario.duration, 7.0);  // the file's, over the earlier flag
+  EXPECT_EQ(o.scenario.seed, 4u);       // the later flag's, over the file
+  EXPECT_EQ(o.scenario.theta_cmd, 10 * kDeg);
+  EXPECT_EQ(o.scenario.sensors.inclinometer_mode, InclinometerMode::kPendulous);
+  EXPECT_EQ(o.origin_deg[0], 10.0);
+  EXPECT_EQ(o.origin_deg[2], 30.0);
+  EXPECT_EQ(o.out, "x.csv");
+  EXPECT_EQ(o.capture_interface, "vcan1");
+  ASSERT_TRUE(o.trim_speed.has_value());
+  EXPECT_EQ(*o.trim_speed, 12.5);
+  EXPECT_FALSE(o.help);
+  // The same key twice on the command line: the last one counts, as it would in a file.
+  CliOptions twice;
+  ASSERT_TRUE(parse_cli({"--duration", "2", "--duration", "3"}, twice, err)) << err;
+  EXPECT_EQ(twice.scenario.duration, 3.0);
+  // A scenario file may not name another scenario, and a bare key must be a switch.
+  {
+    std::ofstream f(path);
+    f << "duration\n";
+  }
+  CliOptions bad;
+  EXPECT_FALSE(parse_cli({"--scenario", path}, bad, err));
+  EXPECT_NE(err.find(":1: expected 'key = value'"), std::string::npos) << err;
+  std::remove(path.c_str());
+  CliOptions help;
+  ASSERT_TRUE(parse_cli({"--help"}, help, err)) << err;
+  EXPECT_TRUE(help.help);
+}
+
+// --help names every option of the table (and the scenario file's keys are the same names).
+TEST(Cli, HelpListsEveryOption) {
+  std::ostringstream os;
+  print_usage(os);
+  const std::string h = os.str();
+  for (const char* flag : {"--scenario", "--trim", "--duration", "--dt", "--seed", "--feedback", "--align", "--theta-cmd",
+                           "--phi-cmd", "--psi-cmd", "--h-cmd", "--step-start", "--step-duration", "--control-rate",
+                           "--log-rate", "--imu-rate", "--inclinometer-rate", "--compass-rate", "--gps-rate",
+                           "--gps-latency", "--sigma-r", "--sigma-w", "--gyro-bias", "--sigma-q", "--sigma-attitude",
+                           "--sigma-gps", "--pendulous", "--guidance", "--hover-leg", "--cruise-leg", "--cruise-speed",
+                           "--fault", "--can-drop", "--can-corrupt", "--can-fault-seed", "--out", "--samples",
+                           "--capture", "--origin", "--interface"}) {
+    EXPECT_NE(h.find(flag), std::string::npos) << flag;
+    if (std::string(flag) == "--scenario") continue;  // the one flag a scenario file cannot hold
+    std::string err;
+    CliOptions o;
+    apply_option(flag + 2, "", o, err);
+    EXPECT_EQ(err.find("unknown option"), std::string::npos) << flag << " is not a scenario-file key";
+  }
 }
 
 }  // namespace

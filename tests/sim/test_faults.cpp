@@ -96,7 +96,7 @@ TEST(FaultSpec, FlagsAndScenarioLinesAccumulate) {
   }
   CliOptions bad;
   EXPECT_FALSE(parse_cli({"--scenario", path}, bad, err));
-  EXPECT_NE(err.find(":3: fault 'outage:gps:1'"), std::string::npos) << err;  // file, line, spec
+  EXPECT_NE(err.find(":3: --fault: fault 'outage:gps:1'"), std::string::npos) << err;  // file, line, option, spec
   EXPECT_FALSE(parse_cli({"--can-drop", "2"}, bad, err));
   EXPECT_NE(err.find("--can-drop"), std::string::npos) << err;
   std::remove(path.c_str());

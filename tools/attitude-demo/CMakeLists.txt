@@ -1,3 +1,4 @@
+find_package(CLI11 CONFIG REQUIRED)
 add_executable(heliest-attitude-demo main.cpp)
-target_link_libraries(heliest-attitude-demo PRIVATE heliest::heliest heliest_project_flags)
+target_link_libraries(heliest-attitude-demo PRIVATE heliest::heliest CLI11::CLI11 heliest_project_flags)
 install(TARGETS heliest-attitude-demo)

@@ -2,32 +2,23 @@
 // figures (QRS11 gyro, 0.01 rad inclinometers and compass), against dead reckoning (gyros alone)
 // and the raw attitude sensors. Prints an accuracy table.
 //
-//   heliest-attitude-demo [--seconds T] [--seed N] [--bias DEG_PER_S]
+//   heliest-attitude-demo [--seconds T] [--seed N] [--bias DEG_PER_S]   (--help: the options)
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <iostream>
 #include <string>
 
+#include <CLI/CLI.hpp>
 #include <heliest/heliest.hpp>
+
+#include "heliest_sim/parse.hpp"
+#include "heliest_sim/rng.hpp"
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-// splitmix64 and Box-Muller: portable, seeded.
-struct Rng {
-  std::uint64_t s;
-  double uniform() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return (static_cast<double>((z ^ (z >> 31)) >> 11) + 0.5) * 0x1.0p-53;
-  }
-  double normal() { return std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform()); }
-};
+constexpr double kDeg = heliest::deg;
 
 // Manoeuvring body rates: a slow roll-pitch-yaw pattern like the paper's attitude commands.
 Eigen::Vector3d true_rate(double t) {
@@ -41,30 +32,51 @@ struct Rms {
   double value() const { return n ? std::sqrt(sum / n) : 0.0; }
 };
 
-int usage(const char* msg) {
-  std::fprintf(stderr, "heliest-attitude-demo: %s\nusage: heliest-attitude-demo [--seconds T] [--seed N] [--bias DEG_PER_S]\n", msg);
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   double seconds = 600, bias_deg = 0.2;
   std::uint64_t seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) return usage(("missing value after " + a).c_str());
-    char* end = nullptr;
-    const double v = std::strtod(argv[++i], &end);
-    if (*end != '\0' || !std::isfinite(v)) return usage(("not a number: " + std::string(argv[i])).c_str());
-    if (a == "--seconds" && v > 0) seconds = v;
-    else if (a == "--seed" && v >= 0) seed = static_cast<std::uint64_t>(v);
-    else if (a == "--bias") bias_deg = v;
-    else return usage(("unknown or out-of-range option " + a).c_str());
+  CLI::App app("heliest-attitude-demo: the indirect attitude filter on synthetic data with the paper's noise\n"
+               "figures, against dead reckoning and the raw attitude sensors (an accuracy table).",
+               "heliest-attitude-demo");
+  // Numbers through heliest_sim::parse_finite (CLI11's own would take "nan" and "inf").
+  auto finite = [&app](const char* flag, double& target, double lo, double hi, const char* unit, const char* help) {
+    return app
+        .add_option_function<std::string>(
+            flag,
+            [flag, &target, lo, hi](const std::string& v) {
+              double x = 0;
+              if (!heliest_sim::parse_finite(v, x) || !(x > lo && x <= hi))
+                throw CLI::ValidationError(std::string(flag) + ": '" + v + "' is not a number in (" +
+                                           std::to_string(lo) + ", " + std::to_string(hi) + "]");
+              target = x;
+            },
+            help)
+        ->type_name(unit);
+  };
+  finite("--seconds", seconds, 0.0, 1e7, "T", "simulated time, s (default 600)");
+  finite("--bias", bias_deg, -1e3, 1e3, "DEG_PER_S", "initial gyro bias per axis, deg/s (default 0.2)");
+  app.add_option_function<std::string>(
+         "--seed",
+         [&seed](const std::string& v) {
+           if (!heliest_sim::parse_u64(v, seed))
+             throw CLI::ValidationError("--seed: '" + v + "' is not a non-negative integer");
+         },
+         "random seed (default 1)")
+      ->type_name("N");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "heliest-attitude-demo: " << e.what() << "\n(run heliest-attitude-demo --help for the options)\n";
+    return 2;
   }
 
   const double dt = 0.01, sr = 0.009 * kDeg, sw = 0.0005012 * kDeg, sigma = 0.01;
-  Rng rng{seed};
+  heliest_sim::Rng rng(seed);
   Eigen::Vector3d bias = Eigen::Vector3d::Constant(bias_deg * kDeg);
 
   heliest::AttitudeFilter<double> filter;
