@@ -43,3 +43,10 @@ if(TARGET heliest_sim_capture)
     LIBS heliest_sim_capture
     LABELS sim)
 endif()
+# heliest-sim's output files: written whole or not at all, and a FIFO or device stays what it was.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND AND TARGET heliest-sim)
+  add_test(NAME sim_outputs
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_outputs.py $<TARGET_FILE:heliest-sim>)
+  set_tests_properties(sim_outputs PROPERTIES LABELS sim TIMEOUT 120)
+endif()
