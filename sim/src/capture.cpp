@@ -24,7 +24,7 @@ void CaptureRecorder::add(const SensorSample& sample) {
           m.time_tag = tag(s.t_valid);
           for (int i = 0; i < 3; ++i) {
             m.delta_theta[i] = s.delta_theta[i];
-            m.delta_velocity[i] = s.delta_v[i];
+            m.delta_velocity[i] = s.delta_velocity[i];
           }
           writer_.add(s.t_arrival, m);
         } else if constexpr (std::is_same_v<S, InclinometerSample>) {

@@ -88,7 +88,7 @@ std::string timeseries_row(const StepRecord& r) {
     put(s, r.imu->rate());
     put(s, r.imu->specific_force());
     put(s, r.imu->delta_theta);
-    put(s, r.imu->delta_v);
+    put(s, r.imu->delta_velocity);
   } else {
     blank(s, 12);
   }
@@ -147,9 +147,9 @@ std::string samples_row(const SensorSample& sample) {
     put(s, v.t_valid);
     put(s, v.t_arrival);
     if constexpr (std::is_same_v<T, ImuSample>) {
-      put(s, v.interval);
+      put(s, v.dt);
       put(s, v.delta_theta);
-      put(s, v.delta_v);
+      put(s, v.delta_velocity);
       blank(s, 6);
     } else if constexpr (std::is_same_v<T, InclinometerSample>) {
       blank(s, 7);

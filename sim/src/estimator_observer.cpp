@@ -71,9 +71,9 @@ void EstimatorObserver::on_sample(const SensorSample& sample) {
     if constexpr (std::is_same_v<T, ImuSample>) {
       heliest::ImuSample<double> s;
       s.time_us = us;
-      s.dt = v.interval;
+      s.dt = v.dt;
       s.delta_theta = v.delta_theta;
-      s.delta_velocity = v.delta_v;
+      s.delta_velocity = v.delta_velocity;
       estimator_.push(s);
       measured_rate_ = v.rate();
     } else if constexpr (std::is_same_v<T, InclinometerSample>) {

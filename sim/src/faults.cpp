@@ -36,7 +36,7 @@ void hold(SensorSample& s, const SensorSample& held) {
         if constexpr (std::is_same_v<T, ImuSample>) {
           // The output registers freeze: the same increments per interval.
           v.delta_theta = h.delta_theta;
-          v.delta_v = h.delta_v;
+          v.delta_velocity = h.delta_velocity;
         } else if constexpr (std::is_same_v<T, InclinometerSample>) {
           v.roll = h.roll;
           v.pitch = h.pitch;
@@ -53,7 +53,7 @@ void spike(SensorSample& s, double size) {
   std::visit(
       [&](auto& v) {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, ImuSample>) v.delta_theta.x() += size * v.interval;
+        if constexpr (std::is_same_v<T, ImuSample>) v.delta_theta.x() += size * v.dt;
         else if constexpr (std::is_same_v<T, InclinometerSample>) v.roll += size;
         else if constexpr (std::is_same_v<T, CompassSample>) v.yaw = heliest::wrap_pi(v.yaw + size);
         else v.position.x() += size;
@@ -192,7 +192,7 @@ bool FaultInjector::apply_one(SensorSample& s) {
       case FaultKind::kBiasJump: {
         // The part of the increment's interval after the jump carries the new bias.
         auto& imu = std::get<ImuSample>(s);
-        const double after = t - std::max(f.start, t - imu.interval);
+        const double after = t - std::max(f.start, t - imu.dt);
         if (after > 0) {
           imu.delta_theta += f.bias * after;
           ++counts_.biased;

@@ -38,7 +38,7 @@ ImuSample SensorSuite::imu(const SensorTruth& truth) {
   ImuSample s;
   s.t_valid = s.t_arrival = truth.t;
   const double dt = truth.t - last_imu_t_;
-  s.interval = dt;
+  s.dt = dt;
   // Gyro: w_m = w + b + n_r, bdot = n_w. Over the interval, int n_r ~ N(0, sigma_r^2 dt); the bias
   // random walk is integrated exactly: with W the Wiener increment, b(dt) = b0 + sigma_w W(dt) and
   // int b = b0 dt + sigma_w int W, where (W(dt), int W) are jointly normal with variances dt, dt^3/3
@@ -50,7 +50,7 @@ ImuSample SensorSuite::imu(const SensorTruth& truth) {
   bias_ += c_.sigma_w * sdt * n2;
   s.delta_theta = (truth.int_rate - last_int_rate_) + int_bias + c_.sigma_r * sdt * n1;
   // Accelerometers: white specific-force noise of density sigma_q: int ~ N(0, sigma_q^2 dt).
-  s.delta_v = (truth.int_specific_force - last_int_f_) + c_.sigma_q * sdt * normal3(accel_rng_);
+  s.delta_velocity = (truth.int_specific_force - last_int_f_) + c_.sigma_q * sdt * normal3(accel_rng_);
   last_int_rate_ = truth.int_rate;
   last_int_f_ = truth.int_specific_force;
   last_imu_t_ = truth.t;

@@ -209,10 +209,10 @@ TEST(FaultInjection, EachFaultChangesExactlyWhatItSays) {
   for (const auto& s : m1) {
     while (m0[j].t_valid < s.t_valid - 1e-9) ++j;
     // Bias step at 2.005 s: the increment ending at 2.01 s carries half an interval of it.
-    const double after = std::max(0.0, s.t_valid - std::max(2.005, s.t_valid - s.interval));
+    const double after = std::max(0.0, s.t_valid - std::max(2.005, s.t_valid - s.dt));
     EXPECT_NEAR(s.delta_theta.x() - m0[j].delta_theta.x(), 1 * kDeg * after, 1e-12) << s.t_valid;
     EXPECT_EQ(s.delta_theta.y(), m0[j].delta_theta.y());
-    EXPECT_EQ(s.delta_v, m0[j].delta_v);
+    EXPECT_EQ(s.delta_velocity, m0[j].delta_velocity);
   }
 }
 

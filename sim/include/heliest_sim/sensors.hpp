@@ -14,12 +14,15 @@ namespace heliest_sim {
 // IMU output over one interval [t_valid - interval, t_valid]: the C-MIGITS-style increments
 // delta-theta = int(w_m dt) and delta-v = int(f_m dt) in body axes (gravity and sensor errors not
 // compensated), and the same measurement as mean rate / mean specific force (increment / interval).
+// Field names as in the library's heliest::ImuSample (dt, delta_theta, delta_velocity); the
+// simulator's samples keep their times in seconds, the time of validity and the (later) time of
+// arrival, which the library's do not carry.
 struct ImuSample {
-  double t_valid = 0, t_arrival = 0, interval = 0;
-  Vec3 delta_theta = Vec3::Zero();  // rad
-  Vec3 delta_v = Vec3::Zero();      // m/s
-  Vec3 rate() const { return delta_theta / interval; }            // rad/s
-  Vec3 specific_force() const { return delta_v / interval; }      // m/s^2
+  double t_valid = 0, t_arrival = 0, dt = 0;     // s; dt: the interval the increments cover
+  Vec3 delta_theta = Vec3::Zero();               // rad
+  Vec3 delta_velocity = Vec3::Zero();            // m/s
+  Vec3 rate() const { return delta_theta / dt; }                 // rad/s
+  Vec3 specific_force() const { return delta_velocity / dt; }    // m/s^2
 };
 
 struct InclinometerSample {  // roll and pitch (rad)
@@ -27,7 +30,7 @@ struct InclinometerSample {  // roll and pitch (rad)
   double roll = 0, pitch = 0;
 };
 
-struct CompassSample {  // yaw (rad), wrapped to (-pi, pi]
+struct CompassSample {  // yaw (rad), wrapped to [-pi, pi) (heliest::wrap_pi)
   double t_valid = 0, t_arrival = 0;
   double yaw = 0;
 };
