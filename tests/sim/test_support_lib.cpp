@@ -86,7 +86,7 @@ TEST(Rng, UniformIsInsideTheOpenIntervalWithTheRightMoments) {
   }
   const double mean = sum / n, var = sum2 / n - mean * mean;
   EXPECT_NEAR(mean, 0.5, 5 * std::sqrt(1.0 / 12 / n));   // 5 sigma
-  EXPECT_NEAR(var, 1.0 / 12, 5 * std::sqrt(1.0 / 180 / n));  // var of u^2-ish terms, 5 sigma
+  EXPECT_NEAR(var, 1.0 / 12, 5 * std::sqrt(1.0 / 180 / n));  // var((u - 1/2)^2) = 1/80 - 1/144 = 1/180
 }
 
 TEST(Rng, NormalHasUnitMomentsAndGaussianTails) {
