@@ -22,7 +22,10 @@ target_include_directories(heliest_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 # The estimate CSV schema (src/io/estimate_csv.hpp, header-only) is shared with heliest-run.
 target_include_directories(heliest_sim PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
-target_link_libraries(heliest_sim PUBLIC heliest::heliest Eigen3::Eigen Threads::Threads PRIVATE heliest_project_flags)
+# The command lines (src/cli.cpp, the programs): CLI11, header-only (Debian libcli11-dev).
+find_package(CLI11 CONFIG REQUIRED)
+target_link_libraries(heliest_sim PUBLIC heliest::heliest Eigen3::Eigen Threads::Threads
+                      PRIVATE CLI11::CLI11 heliest_project_flags)
 target_compile_features(heliest_sim PUBLIC cxx_std_17)
 
 add_executable(heliest-sim app/heliest_sim.cpp)
@@ -36,7 +39,7 @@ if(TARGET heliest::can_io)
 endif()
 # The Monte Carlo of the paper's scenario (the accuracy and consistency tables of docs/results.md).
 add_executable(heliest-results app/heliest_results.cpp)
-target_link_libraries(heliest-results PRIVATE heliest::sim heliest_project_flags)
+target_link_libraries(heliest-results PRIVATE heliest::sim CLI11::CLI11 heliest_project_flags)
 install(TARGETS heliest-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Real-time factor of the paper's scenario (Google Benchmark), when available.

@@ -12,7 +12,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 bool number(const std::string& s, double& v) { return parse_finite(s, v); }
 
@@ -36,7 +36,7 @@ void hold(SensorSample& s, const SensorSample& held) {
         if constexpr (std::is_same_v<T, ImuSample>) {
           // The output registers freeze: the same increments per interval.
           v.delta_theta = h.delta_theta;
-          v.delta_v = h.delta_v;
+          v.delta_velocity = h.delta_velocity;
         } else if constexpr (std::is_same_v<T, InclinometerSample>) {
           v.roll = h.roll;
           v.pitch = h.pitch;
@@ -53,9 +53,9 @@ void spike(SensorSample& s, double size) {
   std::visit(
       [&](auto& v) {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, ImuSample>) v.delta_theta.x() += size * v.interval;
+        if constexpr (std::is_same_v<T, ImuSample>) v.delta_theta.x() += size * v.dt;
         else if constexpr (std::is_same_v<T, InclinometerSample>) v.roll += size;
-        else if constexpr (std::is_same_v<T, CompassSample>) v.yaw = wrap_pi(v.yaw + size);
+        else if constexpr (std::is_same_v<T, CompassSample>) v.yaw = heliest::wrap_pi(v.yaw + size);
         else v.position.x() += size;
       },
       s);
@@ -129,9 +129,7 @@ bool parse_fault(const std::string& spec, Fault& f, std::string& err) {
       return true;
     }
     case FaultKind::kBiasJump: {
-      const std::vector<std::string> c = split(p[3], ',');
-      if (c.size() != 3 || !number(c[0], f.bias.x()) || !number(c[1], f.bias.y()) || !number(c[2], f.bias.z()))
-        return fail("bias '" + p[3] + "' is not X,Y,Z in deg/s");
+      if (!parse_vec3(p[3], f.bias)) return fail("bias '" + p[3] + "' is not X,Y,Z in deg/s");
       f.bias *= kDeg;
       f.end = f.start;
       return true;
@@ -194,7 +192,7 @@ bool FaultInjector::apply_one(SensorSample& s) {
       case FaultKind::kBiasJump: {
         // The part of the increment's interval after the jump carries the new bias.
         auto& imu = std::get<ImuSample>(s);
-        const double after = t - std::max(f.start, t - imu.interval);
+        const double after = t - std::max(f.start, t - imu.dt);
         if (after > 0) {
           imu.delta_theta += f.bias * after;
           ++counts_.biased;

@@ -13,7 +13,6 @@
 #include "heliest/common/chi_square.hpp"
 #include "heliest_sim/accuracy.hpp"
 #include "heliest_sim/estimator_observer.hpp"
-#include "heliest_sim/units.hpp"
 
 namespace heliest_sim {
 namespace {
@@ -24,7 +23,7 @@ const char* const kQuantities[4] = {"attitude", "gyro_bias", "position", "veloci
 void add_errors(const char* group, const SourceErrors& s, std::vector<Metric>& out) {
   const ErrorStats<3>* stats[4] = {&s.attitude, &s.gyro_bias, &s.position, &s.velocity};
   for (int q = 0; q < 4; ++q) {
-    const double scale = q < 2 ? 1.0 / units::kDegree : 1.0;  // angles in deg, rates in deg/s
+    const double scale = q < 2 ? 1.0 / heliest::deg : 1.0;  // angles in deg, rates in deg/s
     const Vec3 rms = stats[q]->rms() * scale, mx = stats[q]->max_abs * scale;
     for (int a = 0; a < 3; ++a) out.push_back({std::string(group) + "." + kQuantities[q] + ".rms." + kAxes[q][a], rms(a)});
     for (int a = 0; a < 3; ++a) out.push_back({std::string(group) + "." + kQuantities[q] + ".max." + kAxes[q][a], mx(a)});
@@ -47,9 +46,15 @@ double sample_sd(const std::vector<double>& v, double mean) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
-void put_number(std::string& s, double v) {
+// A number as text: JSON has no NaN or infinity, so there a non-finite value is null (which the
+// report generator refuses: a NaN must not pass for a small error); the CSV keeps nan / inf.
+void put_number(std::string& s, double v, bool json = true) {
+  if (json && !std::isfinite(v)) {
+    s += "null";
+    return;
+  }
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", std::isfinite(v) ? v : 0.0);
+  std::snprintf(buf, sizeof buf, "%.6g", v);
   s += buf;
 }
 
@@ -143,7 +148,7 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   add_errors("manoeuvre.filter", m_filter, out.metrics);
   add_errors("manoeuvre.dead_reckoning", m_dead, out.metrics);
   add_errors("manoeuvre.raw", m_raw, out.metrics);
-  const Eigen::Vector2d trms = tracking.rms() / units::kDegree, tmax = tracking.max_abs / units::kDegree;
+  const Eigen::Vector2d trms = tracking.rms() / heliest::deg, tmax = tracking.max_abs / heliest::deg;
   out.metrics.push_back({"tracking.theta.rms.deg", trms(0)});
   out.metrics.push_back({"tracking.phi.rms.deg", trms(1)});
   out.metrics.push_back({"tracking.theta.max.deg", tmax(0)});
@@ -248,7 +253,7 @@ MonteCarloResult run_monte_carlo(const MonteCarloConfig& c, const std::function<
 std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
   const ScenarioConfig& s = c.scenario;
   const SensorConfig& n = s.sensors;
-  const double deg = units::kDegree;
+  const double deg = heliest::deg;
   std::string j = "{\n  \"tool\": \"heliest-results\",\n  \"settings\": {\n";
   const std::pair<const char*, double> settings[] = {
       {"duration_s", s.duration}, {"dt_s", s.dt}, {"control_rate_hz", s.control_rate}, {"log_rate_hz", s.log_rate},
@@ -310,6 +315,21 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
   return j;
 }
 
+std::vector<std::string> non_finite(const MonteCarloResult& r) {
+  std::vector<std::string> out;
+  for (const FeedbackSummary& f : r.summaries) {
+    const std::string src = std::string(to_string(f.feedback)) + ": ";
+    for (const MetricSummary& m : f.metrics) {
+      const std::pair<const char*, double> stats[] = {{"mean", m.mean}, {"sd", m.sd}, {"min", m.min}, {"max", m.max}};
+      for (const auto& [stat, v] : stats)
+        if (!std::isfinite(v)) out.push_back(src + m.name + " " + stat);
+    }
+    for (const ConsistencySummary& cs : f.consistency)
+      if (!std::isfinite(cs.average)) out.push_back(src + cs.name + " average");
+  }
+  return out;
+}
+
 std::string runs_csv(const MonteCarloResult& r) {
   std::string s = "feedback,seed,ok,wall[s]";
   const RunResult* proto = nullptr;
@@ -325,15 +345,15 @@ std::string runs_csv(const MonteCarloResult& r) {
   s += "\n";
   for (const RunResult& x : r.runs) {
     s += std::string(to_string(x.feedback)) + "," + std::to_string(x.seed) + "," + (x.ok ? "1" : "0") + ",";
-    put_number(s, x.wall);
+    put_number(s, x.wall, false);
     if (!x.ok && proto) s.append(proto->metrics.size() + 2 * proto->consistency.size(), ',');
     for (const Metric& m : x.metrics) {
       s += ",";
-      put_number(s, m.value);
+      put_number(s, m.value, false);
     }
     for (const ChiSquareSum& cs : x.consistency) {
       s += ",";
-      put_number(s, cs.average());
+      put_number(s, cs.average(), false);
       s += "," + std::to_string(cs.count);
     }
     s += "\n";

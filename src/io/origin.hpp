@@ -4,9 +4,10 @@
 // finite altitude, nothing after. Header-only, so that the simulator can use it without the io library.
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 #include <string>
+
+#include "heliest_sim/parse.hpp"  // the one number parser
 
 namespace heliest::io {
 
@@ -14,11 +15,9 @@ inline constexpr const char* kOriginHelp = "LAT,LON,ALT in degrees and metres";
 
 // {latitude deg, longitude deg, altitude m}, or nothing when v is not such a triple.
 inline std::optional<std::array<double, 3>> parse_origin_deg(const std::string& v) {
-  double lat = 0, lon = 0, alt = 0;
-  char extra = 0;
-  if (std::sscanf(v.c_str(), "%lf,%lf,%lf%c", &lat, &lon, &alt, &extra) != 3) return std::nullopt;
-  if (!(std::abs(lat) <= 90) || !(std::abs(lon) <= 180) || !std::isfinite(alt)) return std::nullopt;
-  return std::array<double, 3>{lat, lon, alt};
+  Eigen::Vector3d g;
+  if (!heliest_sim::parse_vec3(v, g) || !(std::abs(g.x()) <= 90) || !(std::abs(g.y()) <= 180)) return std::nullopt;
+  return std::array<double, 3>{g.x(), g.y(), g.z()};
 }
 
 }  // namespace heliest::io

@@ -1,5 +1,10 @@
 # Simulator tests: each checks the model against an independent oracle (analytic solutions, the
 # report's trim table, quadrature, statistical bounds).
+# The support shared with the library, tools and tests: wrap_pi, the one RNG and the one number
+# parser. Linked without the simulator, as tests, tools and fuzzers use them.
+heliest_add_test(sim_support_test
+  SOURCES test_support_lib.cpp
+  LABELS sim)
 heliest_add_test(sim_model_test
   SOURCES test_rigid_body.cpp test_trim.cpp
   LIBS heliest::sim
@@ -37,4 +42,11 @@ if(TARGET heliest_sim_capture)
     SOURCES test_capture_faults.cpp
     LIBS heliest_sim_capture
     LABELS sim)
+endif()
+# heliest-sim's output files: written whole or not at all, and a FIFO or device stays what it was.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND AND TARGET heliest-sim)
+  add_test(NAME sim_outputs
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_outputs.py $<TARGET_FILE:heliest-sim>)
+  set_tests_properties(sim_outputs PROPERTIES LABELS sim TIMEOUT 120)
 endif()

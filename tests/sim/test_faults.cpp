@@ -19,7 +19,7 @@
 namespace heliest_sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = heliest::deg;
 
 // ---- specs -------------------------------------------------------------------------------
 
@@ -96,7 +96,7 @@ TEST(FaultSpec, FlagsAndScenarioLinesAccumulate) {
   }
   CliOptions bad;
   EXPECT_FALSE(parse_cli({"--scenario", path}, bad, err));
-  EXPECT_NE(err.find(":3: fault 'outage:gps:1'"), std::string::npos) << err;  // file, line, spec
+  EXPECT_NE(err.find(":3: --fault: fault 'outage:gps:1'"), std::string::npos) << err;  // file, line, option, spec
   EXPECT_FALSE(parse_cli({"--can-drop", "2"}, bad, err));
   EXPECT_NE(err.find("--can-drop"), std::string::npos) << err;
   std::remove(path.c_str());
@@ -187,7 +187,7 @@ TEST(FaultInjection, EachFaultChangesExactlyWhatItSays) {
     if (c0[i].yaw == c1[i].yaw) continue;
     ++spiked;
     EXPECT_NEAR(c0[i].t_valid, 1.1, 1e-9);  // the first sample at or after 1.05 s
-    EXPECT_NEAR(std::remainder(c1[i].yaw - c0[i].yaw, 2 * M_PI), 30 * kDeg, 1e-12);
+    EXPECT_NEAR(heliest::wrap_pi(c1[i].yaw - c0[i].yaw), 30 * kDeg, 1e-12);
   }
   EXPECT_EQ(spiked, 1);
   const auto i0 = of<InclinometerSample>(clean.samples), i1 = of<InclinometerSample>(f.samples);
@@ -209,10 +209,10 @@ TEST(FaultInjection, EachFaultChangesExactlyWhatItSays) {
   for (const auto& s : m1) {
     while (m0[j].t_valid < s.t_valid - 1e-9) ++j;
     // Bias step at 2.005 s: the increment ending at 2.01 s carries half an interval of it.
-    const double after = std::max(0.0, s.t_valid - std::max(2.005, s.t_valid - s.interval));
+    const double after = std::max(0.0, s.t_valid - std::max(2.005, s.t_valid - s.dt));
     EXPECT_NEAR(s.delta_theta.x() - m0[j].delta_theta.x(), 1 * kDeg * after, 1e-12) << s.t_valid;
     EXPECT_EQ(s.delta_theta.y(), m0[j].delta_theta.y());
-    EXPECT_EQ(s.delta_v, m0[j].delta_v);
+    EXPECT_EQ(s.delta_velocity, m0[j].delta_velocity);
   }
 }
 

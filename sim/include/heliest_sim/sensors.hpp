@@ -14,12 +14,15 @@ namespace heliest_sim {
 // IMU output over one interval [t_valid - interval, t_valid]: the C-MIGITS-style increments
 // delta-theta = int(w_m dt) and delta-v = int(f_m dt) in body axes (gravity and sensor errors not
 // compensated), and the same measurement as mean rate / mean specific force (increment / interval).
+// Field names as in the library's heliest::ImuSample (dt, delta_theta, delta_velocity); the
+// simulator's samples keep their times in seconds, the time of validity and the (later) time of
+// arrival, which the library's do not carry.
 struct ImuSample {
-  double t_valid = 0, t_arrival = 0, interval = 0;
-  Vec3 delta_theta = Vec3::Zero();  // rad
-  Vec3 delta_v = Vec3::Zero();      // m/s
-  Vec3 rate() const { return delta_theta / interval; }            // rad/s
-  Vec3 specific_force() const { return delta_v / interval; }      // m/s^2
+  double t_valid = 0, t_arrival = 0, dt = 0;     // s; dt: the interval the increments cover
+  Vec3 delta_theta = Vec3::Zero();               // rad
+  Vec3 delta_velocity = Vec3::Zero();            // m/s
+  Vec3 rate() const { return delta_theta / dt; }                 // rad/s
+  Vec3 specific_force() const { return delta_velocity / dt; }    // m/s^2
 };
 
 struct InclinometerSample {  // roll and pitch (rad)
@@ -27,7 +30,7 @@ struct InclinometerSample {  // roll and pitch (rad)
   double roll = 0, pitch = 0;
 };
 
-struct CompassSample {  // yaw (rad), wrapped to (-pi, pi]
+struct CompassSample {  // yaw (rad), wrapped to [-pi, pi) (heliest::wrap_pi)
   double t_valid = 0, t_arrival = 0;
   double yaw = 0;
 };
@@ -52,8 +55,10 @@ struct SensorConfig {
   double gps_latency = 0.0;  // s, arrival - validity
   // Gyro (Systron Donner QRS11-100-420, the paper's values): rate white noise sigma_r and rate random
   // walk sigma_w; 0.009 (deg/s)/sqrt(Hz) and 0.0005012 (deg/s)/sqrt(s), in rad.
-  double sigma_r = 0.009 * 3.14159265358979323846 / 180.0;       // rad/s/sqrt(Hz)
-  double sigma_w = 0.0005012 * 3.14159265358979323846 / 180.0;   // rad/s/sqrt(s)
+  // (0.009 pi / 180, not 0.009 deg: the two differ in the last bit, and the seeded runs of
+  // docs/results.md were made with this one)
+  double sigma_r = 0.009 * heliest::pi / 180.0;  // rad/s/sqrt(Hz)
+  double sigma_w = 0.0005012 * heliest::deg;     // rad/s/sqrt(s)
   Vec3 gyro_initial_bias = Vec3::Zero();                          // rad/s
   double sigma_q = 0.05;       // accelerometer white noise, m/s/sqrt(s) (velocity random walk)
   double sigma_attitude = 0.01;  // compass and inclinometers, rad per sample
