@@ -1,3 +1,4 @@
+#include "heliest_sim/parse.hpp"  // the one number parser
 #include "can/sensor_csv.hpp"
 
 #include <cmath>
@@ -126,9 +127,7 @@ bool SensorCsvReader::parse_row(const std::string& line, can::AnyMessage& out, s
   auto number = [&](int c, double& v) {
     used[static_cast<std::size_t>(c)] = true;
     const std::string& s = cell(c);
-    char* end = nullptr;
-    v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end || !std::isfinite(v)) {
+    if (!heliest_sim::parse_finite(s, v)) {
       why = std::string(kNames[c]) + (s.empty() ? " is empty" : " is not a finite number: '" + s + "'");
       return false;
     }
