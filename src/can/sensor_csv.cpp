@@ -1,4 +1,3 @@
-#include "heliest_sim/parse.hpp"  // the one number parser
 #include "can/sensor_csv.hpp"
 
 #include <cmath>
@@ -6,6 +5,7 @@
 #include <cstdlib>
 #include <istream>
 #include <ostream>
+#include "heliest_sim/parse.hpp"  // the one number parser
 
 namespace heliest::io {
 namespace {
