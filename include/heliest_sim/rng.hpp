@@ -44,8 +44,17 @@ class Rng {
     return result;
   }
 
+  // Raw 64-bit words, as a standard UniformRandomBitGenerator (for bit patterns and integer picks;
+  // the std:: distributions are not used: they differ between standard libraries).
+  using result_type = std::uint64_t;
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~result_type(0); }
+  result_type operator()() { return next(); }
+
   // Uniform on (0, 1): never 0, so log() below is finite.
   double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
+  // Uniform on (a, b).
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
 
   // Standard normal (Box-Muller; the second value of each pair is kept for the next call).
   double normal() {

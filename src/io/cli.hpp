@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "heliest_sim/parse.hpp"
@@ -25,5 +26,20 @@ inline CLI::Validator number_in(double lo, double hi, bool strict_lo = false, co
 }
 inline CLI::Validator positive() { return number_in(0, HUGE_VAL, true, "must be > 0"); }
 inline CLI::Validator non_negative() { return number_in(0, HUGE_VAL, false, "must be >= 0"); }
+
+// Parses the command line into app's options. Nothing when the program is to go on; otherwise the
+// exit status to return at once: 0 after --help (printed), 2 after a usage error (printed with
+// CLI11's message naming the option).
+inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  return std::nullopt;
+}
 
 }  // namespace heliest::io

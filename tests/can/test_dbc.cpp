@@ -7,13 +7,13 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <random>
 #include <regex>
 #include <sstream>
 #include <string>
 
 #include "heliest/can/codec.hpp"
 #include "wire_oracle.hpp"
+#include "heliest_sim/rng.hpp"
 
 namespace heliest::can {
 namespace {
@@ -169,7 +169,7 @@ TEST(CanDbc, ListsExactlyTheCodecsMessagesAsCanFdFrames) {
 
 TEST(CanDbc, SignalsDecodeTheSameValuesAsTheCodec) {
   const auto dbc = parse_dbc(kDbc);
-  std::mt19937_64 rng(1999);
+  heliest_sim::Rng rng(1999);
   int compared = 0;
   for (const auto& facts : test::all_messages()) {
     const DbcMessage& dm = dbc.at(facts.can_id);

@@ -2,17 +2,17 @@
 // cells reported by line number and skipped, headers checked by column name.
 #include <gtest/gtest.h>
 
-#include <random>
 #include <sstream>
 
 #include "can/sensor_csv.hpp"
+#include "heliest_sim/rng.hpp"
 
 namespace heliest::io {
 namespace {
 
 std::vector<can::AnyMessage> random_inputs(int n) {
-  std::mt19937_64 rng(8);
-  std::uniform_real_distribution<double> u(-3, 3);
+  heliest_sim::Rng rng(8);
+  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-3, 3); };
   std::vector<can::AnyMessage> out;
   for (int i = 0; i < n; ++i) {
     const can::TimeTag tt{static_cast<std::int64_t>(rng() >> 2)};  // full positive DF@20 range

@@ -13,12 +13,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <thread>
 
 #include "can/candump_log.hpp"
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
+#include "heliest_sim/rng.hpp"
 
 namespace heliest::io {
 namespace {
@@ -99,8 +99,8 @@ bool same_frame(const can::Frame& a, const can::Frame& b) {
 
 // A varied, deterministic stream of heliest frames: every message type with random values.
 std::vector<can::Frame> message_frames(int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
+  heliest_sim::Rng rng(seed);
+  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-1, 1); };
   std::vector<can::Frame> out;
   for (int i = 0; i < n; ++i) {
     can::Frame f;

@@ -19,7 +19,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <random>
 #include <string>
 #include <variant>
 
@@ -31,6 +30,7 @@
 #include "heliest/can/codec.hpp"
 #include "heliest/common/constants.hpp"
 #include "heliest/common/time.hpp"
+#include "heliest_sim/rng.hpp"
 
 namespace {
 
@@ -129,8 +129,8 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
     return 1;
   }
   io::CaptureWriter cap(out, iface);
-  std::mt19937_64 rng(2024);
-  std::normal_distribution<double> n(0, 1);
+  heliest_sim::Rng rng(2024);
+  const auto n = [](heliest_sim::Rng& g) { return g.normal(); };
   const long steps = std::lround(seconds * 100);
   for (long k = 0; k < steps; ++k) {
     const double t = k * 0.01;
@@ -198,14 +198,7 @@ int main(int argc, char** argv) {
   syn->add_option("--seconds", seconds, "length, s")->required()->check(io::positive());
   syn->add_option("--out", out_path, "capture file")->required();
   syn->add_option("--interface", interface, "interface name in the capture")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto exit_status = io::parse_command_line(app, argc, argv)) return *exit_status;
   if (*syn) return synth(seconds, out_path, interface);
   if (log.empty() == iface.empty()) return usage("decode needs exactly one of --log FILE or --can IFACE");
   std::ofstream file;

@@ -95,14 +95,7 @@ int main(int argc, char** argv) {
                                                 " (default: the first GPS fix)");
   app.add_option("--idle-timeout", o.idle_s, "live input: stop after S seconds without frames (0: never)")
       ->check(io::non_negative());
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto exit_status = io::parse_command_line(app, argc, argv)) return *exit_status;
   if (!o.can_if.empty() + !o.log.empty() + !o.csv.empty() != 1) {
     std::cerr << "heliest-run: give exactly one input: --can IFACE, --log FILE or --csv FILE\n" << app.help();
     return 2;

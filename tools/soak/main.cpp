@@ -121,15 +121,7 @@ int parse(int argc, char** argv, Options& o) {
   app.add_option("--json", o.json, "write the summary for tools/make-report");
   app.add_option("--csv", o.csv, "write every estimate (the estimate CSV schema; large)");
   app.add_option("--capture", o.capture, "write the lines that crossed the lossy bus, a candump capture (large)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    app.exit(e);
-    return -1;
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto exit_status = io::parse_command_line(app, argc, argv)) return *exit_status == 0 ? -1 : *exit_status;
   return 0;
 }
 
