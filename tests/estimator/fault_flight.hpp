@@ -98,7 +98,7 @@ FlightResult fly(Estimator<S>& est, SensorFeed& feed, double seconds, const Faul
       auto g = feed.gps<S>(t);
       if (h.gps(t, g)) est.push(g);
     }
-    const auto& e = est.step();
+    const auto& e = est.step(SensorFeed::us(t));
     ++res.steps;
     if (!invariants_hold(est)) ++res.invariant_failures;
     h.after_step(t, est);

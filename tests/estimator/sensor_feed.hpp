@@ -21,7 +21,7 @@ struct SensorFeed {
 
   SensorFeed(std::uint64_t seed, const Eigen::Vector3d& b0) : rng(seed), bias(b0) {}
 
-  static std::uint64_t us(double t) { return std::uint64_t(std::llround(t * 1e6)); }
+  static TimeUs us(double t) { return TimeUs(std::llround(t * 1e6)); }
 
   template <typename S>
   ImuSample<S> imu(int k) {

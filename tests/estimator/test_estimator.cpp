@@ -38,7 +38,7 @@ void fly(Est& est, SensorFeed& feed, double seconds, int gps_delay_steps = 0, in
       pending_at = k + gps_delay_steps;
     }
     if (k == pending_at) est.push(pending), pending_at = -1;
-    est.step();
+    est.step(SensorFeed::us(t));
   }
 }
 
@@ -48,19 +48,19 @@ TEST(Estimator, AlignsFromAttitudeSensorsThenStartsOnTheFirstFix) {
   Est est(config());
   EXPECT_EQ(est.mode(), heliest::EstimatorMode::waiting_for_attitude);
   est.push(feed.imu<double>(1));
-  est.step();
+  est.step(SensorFeed::us(0.01));
   EXPECT_EQ(est.estimate().imu.unused, 1u);
   est.push(feed.inclinometer<double>(0.01));
-  est.step();
+  est.step(SensorFeed::us(0.01));
   EXPECT_EQ(est.mode(), heliest::EstimatorMode::waiting_for_attitude);
   est.push(feed.compass<double>(0.01));
-  est.step();
+  est.step(SensorFeed::us(0.01));
   EXPECT_EQ(est.mode(), heliest::EstimatorMode::waiting_for_position);
   const auto e = est.estimate();
   EXPECT_NEAR(e.euler.phi, feed.tr.euler(0).phi, 0.05);
   est.push(feed.gps<double>(0.01));
   est.push(feed.imu<double>(2));
-  est.step();
+  est.step(SensorFeed::us(0.02));
   EXPECT_EQ(est.mode(), heliest::EstimatorMode::navigating);
   EXPECT_NEAR((est.estimate().position - feed.tr.position(0.02)).norm(), 0.0, 0.3);
 }
@@ -77,13 +77,13 @@ TEST(Estimator, MultiRateSchedulingFusesEverySampleOnce) {
   EXPECT_EQ(e.compass.fused + e.compass.gated, 200u);
   EXPECT_EQ(e.gps.fused + e.gps.gated, 20u);
   EXPECT_EQ(e.gps.late, 0u);
-  EXPECT_EQ(e.flags & (heliest::flag_samples_dropped | heliest::flag_bad_input), 0u);
+  EXPECT_EQ(e.flags_latched & (heliest::flag_samples_dropped | heliest::flag_bad_input), 0u);
   // A sample tagged ahead of the IMU waits for it: pushed now, fused only once the IMU gets there.
   est.push(heliest::CompassSample<double>{SensorFeed::us(20.055), feed.tr.euler(20.055).psi});
   est.push(feed.imu<double>(2001));
-  est.step();
+  est.step(SensorFeed::us(20.01));
   EXPECT_EQ(est.estimate().compass.fused + est.estimate().compass.gated, 200u);
-  for (int k = 2002; k <= 2006; ++k) est.push(feed.imu<double>(k)), est.step();
+  for (int k = 2002; k <= 2006; ++k) est.push(feed.imu<double>(k)), est.step(SensorFeed::us(k * feed.dt));
   EXPECT_EQ(est.estimate().compass.fused + est.estimate().compass.gated, 201u);
   EXPECT_LT((est.estimate().position - feed.tr.position(20.06)).norm(), 0.5);
 }
@@ -126,7 +126,7 @@ TEST(Estimator, OutOfOrderDuplicatedAndStaleSamplesAreCountedNeverFused) {
   est.push(c);
   est.push(c);
   est.push(heliest::CompassSample<double>{SensorFeed::us(2.001), 0.0});
-  est.step();
+  est.step(SensorFeed::us(2.01));
   const auto& e = est.estimate();
   EXPECT_EQ(e.imu.fused, before.imu.fused + 1);
   EXPECT_EQ(e.imu.out_of_order, 2u);
@@ -137,7 +137,7 @@ TEST(Estimator, OutOfOrderDuplicatedAndStaleSamplesAreCountedNeverFused) {
   fly(est, feed, 0.5, 0, 202);
   est.push(feed.gps<double>(2.1));
   est.push(feed.imu<double>(252));
-  est.step();
+  est.step(SensorFeed::us(2.52));
   EXPECT_EQ(est.estimate().gps.stale, 1u);
   EXPECT_EQ(est.estimate().gps.last, Status::stale_sample);
 }
@@ -155,7 +155,7 @@ TEST(Estimator, BadInputIsCountedAndNeverReachesTheState) {
   heliest::GpsSample<double> g = feed.gps<double>(1.005);
   g.position.y() = std::numeric_limits<double>::infinity();
   est.push(g);
-  est.step();
+  est.step(SensorFeed::us(1.01));
   EXPECT_EQ(est.estimate().imu.invalid, 1u);
   // The next good samples carry on (the lost step is bridged), and the bad aiding samples, due
   // once the IMU reaches their time tags, are refused.
@@ -164,7 +164,7 @@ TEST(Estimator, BadInputIsCountedAndNeverReachesTheState) {
   EXPECT_EQ(e.imu.invalid, 1u);
   EXPECT_EQ(e.compass.invalid, 1u);
   EXPECT_EQ(e.gps.invalid, 1u);
-  EXPECT_NE(e.flags & heliest::flag_bad_input, 0u);
+  EXPECT_NE(e.flags_latched & heliest::flag_bad_input, 0u);
   EXPECT_TRUE(heliest::is_finite(e.attitude.coeffs()) && heliest::is_finite(e.position) && heliest::is_finite(e.velocity));
   EXPECT_LT((e.position - feed.tr.position(2.01)).norm(), 0.5);
 }
@@ -184,7 +184,7 @@ TEST(Estimator, ShortGapIsBridgedLongGapReinitialises) {
   for (int k = 206; k <= 255; ++k) feed.imu<double>(k);
   fly(est, feed, 2.0, 0, 256);
   EXPECT_EQ(est.estimate().reinitialisations, 1u);
-  EXPECT_NE(est.estimate().flags & heliest::flag_imu_gap, 0u);
+  EXPECT_NE(est.estimate().flags_latched & heliest::flag_imu_gap, 0u);
   EXPECT_EQ(est.mode(), heliest::EstimatorMode::navigating);
 }
 
@@ -194,10 +194,10 @@ TEST(Estimator, FullRingsDropAndCount) {
   int accepted = 0;
   for (int k = 1; k <= 10; ++k) accepted += est.push(feed.imu<double>(k));
   EXPECT_EQ(accepted, 4);
-  est.step();
+  est.step(SensorFeed::us(0.04));
   EXPECT_EQ(est.estimate().imu.dropped, 6u);
   EXPECT_EQ(est.estimate().imu.received, 10u);
-  EXPECT_NE(est.estimate().flags & heliest::flag_samples_dropped, 0u);
+  EXPECT_NE(est.estimate().flags_latched & heliest::flag_samples_dropped, 0u);
 }
 
 }  // namespace
@@ -217,7 +217,7 @@ TEST(Estimator, ReportsEachSensorsNis) {
     est.push(feed.imu<double>(k));
     if (k % 10 == 0) est.push(feed.inclinometer<double>(t)), est.push(feed.compass<double>(t));
     if (k % 100 == 0) est.push(feed.gps<double>(t));
-    const auto& e = est.step();
+    const auto& e = est.step(SensorFeed::us(t));
     const heliest::SensorStatus* s[3] = {&e.inclinometer, &e.compass, &e.gps};
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t used = s[i]->fused + s[i]->gated;

@@ -46,7 +46,7 @@ TYPED_TEST(Faults, GpsOutageOfTwoMinutesCoastsAndRejoinsWithinItsCovariance) {
   std::uint32_t gated_before = 0;
   h.after_step = [&](double t, const Estimator<S>& e) {
     const auto& es = e.estimate();
-    if (t > off + 10 && t < on) timed_out_seen |= (es.flags & flag_gps_timeout) != 0;
+    if (t > off + 10 && t < on) timed_out_seen |= (es.flags_now & flag_gps_timeout) != 0;
     if (std::abs(t - (on - 0.01)) < 1e-6) {
       before = es.position;
       P_before = e.translation_filter().covariance().template cast<double>();
@@ -71,7 +71,7 @@ TYPED_TEST(Faults, GpsOutageOfTwoMinutesCoastsAndRejoinsWithinItsCovariance) {
   EXPECT_LE(max_ratio, 1.05);  // + the step's own motion (0.2 m) in the difference
   EXPECT_GT(sigma_end, 10.0);  // sigma_q sqrt(t^3/3) = 38 m after 120 s of coasting
   EXPECT_EQ(est.estimate().gps.failures, 0u);
-  EXPECT_EQ(est.estimate().flags & (flag_gps_timeout | flag_gps_failed), 0u);
+  EXPECT_EQ(est.estimate().flags_now & (flag_gps_timeout | flag_gps_failed), 0u);
 }
 
 // Compass, then inclinometers, silent for a minute each: yaw (then tilt) coasts on the gyros and
@@ -87,8 +87,8 @@ TYPED_TEST(Faults, AttitudeSensorOutagesCoastAndRejoin) {
   bool compass_out = false, incl_out = false;
   h.after_step = [&](double t, const Estimator<S>& e) {
     if (std::abs(t - 69.99) < 1e-6) yaw_sigma = std::sqrt(double(e.estimate().attitude_variance(2)));
-    if (t > 20 && t < 70) compass_out |= (e.estimate().flags & flag_compass_timeout) != 0;
-    if (t > 90 && t < 140) incl_out |= (e.estimate().flags & flag_inclinometer_timeout) != 0;
+    if (t > 20 && t < 70) compass_out |= (e.estimate().flags_now & flag_compass_timeout) != 0;
+    if (t > 90 && t < 140) incl_out |= (e.estimate().flags_now & flag_inclinometer_timeout) != 0;
   };
   const auto r = fly(est, feed, 150, h);
   heliest::test::print("compass 60 s + inclinometer 60 s outages", r);
@@ -98,7 +98,7 @@ TYPED_TEST(Faults, AttitudeSensorOutagesCoastAndRejoin) {
   EXPECT_TRUE(incl_out);
   const auto& e = est.estimate();
   EXPECT_EQ(e.compass.failures + e.inclinometer.failures, 0u);
-  EXPECT_EQ(e.flags & (flag_compass_timeout | flag_inclinometer_timeout), 0u);
+  EXPECT_EQ(e.flags_now & (flag_compass_timeout | flag_inclinometer_timeout), 0u);
 }
 
 // Single outliers: a 30 m GPS jump and 20 deg compass spikes are gated, counted, and change nothing.
@@ -143,7 +143,7 @@ TYPED_TEST(Faults, PersistentGpsFaultFailsAndRecovers) {
   };
   double failed_at = -1, recovered_at = -1;
   h.after_step = [&](double t, const Estimator<S>& e) {
-    const bool failed = e.estimate().flags & flag_gps_failed;
+    const bool failed = e.estimate().flags_now & flag_gps_failed;
     if (failed && failed_at < 0) failed_at = t;
     if (failed_at > 0 && !failed && recovered_at < 0) recovered_at = t;
   };
@@ -184,7 +184,7 @@ TYPED_TEST(Faults, StuckInclinometerIsRejected) {
     h.excused = [](double t) { return t >= 20 && t < 50; };
     double isolated_at = -1, back_at = -1, isolated_s = 0, isolated_after = 0;
     h.after_step = [&](double t, const Estimator<S>& e) {
-      const bool iso = e.estimate().flags & flag_inclinometer_failed;
+      const bool iso = e.estimate().flags_now & flag_inclinometer_failed;
       if (iso && isolated_at < 0) isolated_at = t;
       if (t >= 40 && !iso && back_at < 0) back_at = t;
       if (iso && t >= 20 && t < 40) isolated_s += 0.01;
@@ -252,8 +252,8 @@ TYPED_TEST(Faults, SaturationAndNonFiniteInputsAreRejected) {
   EXPECT_EQ(e.gps.invalid, std::uint32_t(bad_gps));
   EXPECT_EQ(e.imu_gaps, 2u + 3u);  // one bridged gap per rejected run: saturation x 2, NaN/Inf x 3
   EXPECT_EQ(e.reinitialisations, 0u);
-  EXPECT_TRUE(e.flags & flag_imu_saturated);
-  EXPECT_TRUE(e.flags & flag_bad_input);
+  EXPECT_TRUE(e.flags_latched & flag_imu_saturated);
+  EXPECT_TRUE(e.flags_latched & flag_bad_input);
   EXPECT_EQ(e.imu.fused + e.imu.saturated + e.imu.invalid, e.imu.received);
 }
 
@@ -316,7 +316,7 @@ TYPED_TEST(Faults, LongImuGapReinitialisesCleanly) {
   expect_clean(r);
   const auto& e = est.estimate();
   EXPECT_EQ(e.reinitialisations, 1u);
-  EXPECT_TRUE(e.flags & flag_imu_gap);
+  EXPECT_TRUE(e.flags_latched & flag_imu_gap);
   EXPECT_GT(navigating_again, 20.5);
   EXPECT_LE(navigating_again, 21.6);
 }
@@ -354,7 +354,7 @@ TYPED_TEST(Faults, GyroBiasJumpIsLearned) {
   EXPECT_GT(reopened_at, 20.0);
   EXPECT_GT(learned_at, 20.0);
   EXPECT_LT(learned_at, 40.0);
-  EXPECT_TRUE(e.flags & flag_attitude_reset);
+  EXPECT_TRUE(e.flags_latched & flag_attitude_reset);
 }
 
 // Integrity: noise so large that P overflows to Inf at the first propagation (a finite but absurd
@@ -375,7 +375,7 @@ TYPED_TEST(Faults, OverflowingCovarianceIsRepairedAndFlagged) {
   // held from the sample itself).
   EXPECT_GE(e.covariance_repairs, std::uint32_t(r.steps - 1));
   EXPECT_LE(e.covariance_repairs, std::uint32_t(r.steps));
-  EXPECT_TRUE(e.flags & flag_covariance_repaired);
+  EXPECT_TRUE(e.flags_latched & flag_covariance_repaired);
   EXPECT_NEAR(double(e.attitude.norm()), 1.0, 1e-5);
 }
 
@@ -389,7 +389,7 @@ TYPED_TEST(Faults, CleanFlightRaisesNoFaultFlags) {
   expect_clean(r);
   const auto& e = est.estimate();
   EXPECT_EQ(e.covariance_repairs, 0u);
-  EXPECT_EQ(e.flags, 0u) << std::hex << e.flags;
+  EXPECT_EQ(e.flags_now | e.flags_latched, 0u) << std::hex << (e.flags_now | e.flags_latched);
   EXPECT_EQ(e.inclinometer.failures + e.compass.failures + e.gps.failures, 0u);
 }
 

@@ -43,7 +43,7 @@ Nees monte_carlo(int runs, double seconds, heliest::EstimatorConfig<S> cfg) {
       est.push(feed.imu<S>(k));
       if (k % 10 == 0) est.push(feed.inclinometer<S>(t)), est.push(feed.compass<S>(t));
       if (k % 100 == 0) est.push(feed.gps<S>(t));
-      const auto& e = est.step();
+      const auto& e = est.step(SensorFeed::us(t));
       if (k % 10 == 0 && t > 5.0) {
         const auto& af = est.attitude_filter();
         const auto& tf = est.translation_filter();

@@ -203,7 +203,7 @@ TYPED_TEST(BadInput, NotInitialisedAndBadConfig) {
   EXPECT_EQ(f.initialise(V3(std::numeric_limits<S>::quiet_NaN(), S(0), S(0))), Status::non_finite_input);
   heliest::Matrix6<S> P0 = heliest::Matrix6<S>::Identity();
   P0(4, 4) = S(-1);
-  EXPECT_EQ(f.initialise(V3::Zero(), V3::Zero(), P0), Status::singular_innovation);
+  EXPECT_EQ(f.initialise(V3::Zero(), V3::Zero(), P0), Status::bad_covariance);
   EXPECT_FALSE(f.initialised());
 
   heliest::TranslationFilterConfig<S> bad;

@@ -44,7 +44,16 @@ class AttitudeFilter {
   using Mat3 = Matrix3<Scalar>;
   using Mat6 = Matrix6<Scalar>;
 
-  explicit AttitudeFilter(const Config& config = Config()) : config_(config) {}
+  /// The settings are validated here as by set_config(): an invalid config is kept, reported by
+  /// config_status() and by initialise(), and the filter stays uninitialised.
+  explicit AttitudeFilter(const Config& config = Config()) : config_(config), config_status_(validate(config)) {}
+
+  /// Forgets the state and the counters (as newly constructed with the same config, without
+  /// validating it again): initialise() starts it anew.
+  void reset() {
+    initialised_ = false;
+    counters_ = {};
+  }
 
   /// Starts the filter at q0, b0 with the configured diagonal initial covariance.
   Status initialise(const Quat& q0, const Vec3& b0 = Vec3::Zero()) {
@@ -56,10 +65,11 @@ class AttitudeFilter {
 
   /// Starts the filter at q0, b0 with covariance P0 (symmetric positive definite).
   Status initialise(const Quat& q0, const Vec3& b0, const Mat6& P0) {
+    if (config_status_ != Status::ok) return config_status_;
     if (!is_finite(q0.coeffs()) || !is_finite(b0) || !is_finite(P0)) return Status::non_finite_input;
     if (std::fabs(q0.norm() - Scalar(1)) > config_.unit_tolerance) return Status::not_unit_quaternion;
     const Mat6 Ps = (P0 + P0.transpose()) / Scalar(2);
-    if (Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::singular_innovation;
+    if (Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::bad_covariance;
     q_ = q0.normalized().canonical();
     b_ = b0;
     P_ = Ps;
@@ -196,10 +206,22 @@ class AttitudeFilter {
   const Config& config() const { return config_; }
   /// Replaces the settings (the state is kept). Rejects non-finite or non-positive noise figures.
   Status set_config(const Config& c) {
-    if (!(c.sigma_r > 0 && c.sigma_w >= 0 && c.sigma_inclinometer > 0 && c.sigma_compass > 0 && c.sigma_attitude > 0 &&
-          std::isfinite(c.sigma_r) && std::isfinite(c.sigma_w) && c.min_dt > 0 && c.max_dt > c.min_dt))
-      return Status::bad_noise;
+    if (const Status s = validate(c); s != Status::ok) return s;
     config_ = c;
+    config_status_ = Status::ok;
+    return Status::ok;
+  }
+  /// Status::ok, or why the config given to the constructor is unusable (Status::bad_noise).
+  Status config_status() const { return config_status_; }
+
+  /// Noise figures finite and positive (sigma_w may be 0), limits finite and positive, min_dt < max_dt.
+  static Status validate(const Config& c) {
+    const auto pos = [](Scalar x) { return x > Scalar(0) && std::isfinite(x); };
+    if (!(pos(c.sigma_r) && c.sigma_w >= Scalar(0) && std::isfinite(c.sigma_w) && pos(c.sigma_inclinometer) &&
+          pos(c.sigma_compass) && pos(c.sigma_attitude) && pos(c.initial_sigma_attitude) && pos(c.initial_sigma_bias) &&
+          pos(c.max_rate_norm) && pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.unit_tolerance) &&
+          !std::isnan(c.gate_inclinometer) && !std::isnan(c.gate_compass) && !std::isnan(c.gate_attitude)))
+      return Status::bad_noise;
     return Status::ok;
   }
 
@@ -208,7 +230,7 @@ class AttitudeFilter {
     if (!initialised_) return Status::not_initialised;
     if (!is_finite(dt) || !(dt >= config_.min_dt) || !(dt <= config_.max_dt)) return Status::bad_dt;
     if (!is_finite(value)) return Status::non_finite_input;
-    if (value.norm() > config_.max_rate * per) return Status::rate_out_of_range;
+    if (value.norm() > config_.max_rate_norm * per) return Status::rate_out_of_range;
     return Status::ok;
   }
 
@@ -235,6 +257,7 @@ class AttitudeFilter {
   }
 
   Config config_;
+  Status config_status_ = Status::ok;
   Quat q_;
   Vec3 b_ = Vec3::Zero();
   Mat6 P_ = Mat6::Identity();

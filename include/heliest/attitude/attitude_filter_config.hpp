@@ -31,7 +31,9 @@ struct AttitudeFilterConfig {
   Scalar initial_sigma_bias = Scalar(0.5 * deg);     ///< rad/s per axis
 
   // Input sanity limits: samples outside them are rejected with a status, state untouched.
-  Scalar max_rate = Scalar(10.0);      ///< rad/s: gyro range; above it a sample counts as saturated
+  /// rad/s: sanity limit on the norm |omega| of one sample (absurd input, Status::rate_out_of_range).
+  /// Not the gyros' per-axis range: that is EstimatorConfig::gyro_range_per_axis (saturation).
+  Scalar max_rate_norm = Scalar(10.0);
   Scalar min_dt = Scalar(1e-6);        ///< s
   Scalar max_dt = Scalar(1.0);         ///< s: longer intervals are gaps, not samples
   Scalar unit_tolerance = Scalar(1e-3);///< allowed | |q| - 1 | of a quaternion handed in

@@ -46,12 +46,12 @@ SystemStatus system_status(const Estimate<Scalar>& e, TimeTag time_tag, std::uin
   const bool failed = e.inclinometer.failed || e.inclinometer.is_stuck || e.compass.failed || e.compass.is_stuck ||
                       e.gps.failed || e.gps.is_stuck || e.imu.timed_out;
   if (failed) w |= kValidBitFailure;
-  if (e.flags & flag_imu_saturated) w |= kValidImuSaturated;
+  if (e.flags_latched & flag_imu_saturated) w |= kValidImuSaturated;
   w = with_sensor_health(w, kValidInclinometerHealthShift, health_code(e.inclinometer.health()));
   w = with_sensor_health(w, kValidCompassHealthShift, health_code(e.compass.health()));
   w = with_sensor_health(w, kValidGpsHealthShift, health_code(e.gps.health()));
-  if (e.flags & flag_covariance_repaired) w |= kValidCovarianceRepaired;
-  if (e.flags & (flag_imu_gap | flag_attitude_reset)) w |= kValidReinitialised;
+  if (e.flags_latched & flag_covariance_repaired) w |= kValidCovarianceRepaired;
+  if (e.flags_latched & (flag_imu_gap | flag_attitude_reset)) w |= kValidReinitialised;
   s.validity = w;
   return s;
 }

@@ -12,7 +12,7 @@ enum class Status : std::uint8_t {
   bad_dt,               ///< sample interval <= 0, or above the configured maximum
   rate_out_of_range,    ///< |omega| above the configured gyro range (saturated or absurd)
   not_unit_quaternion,  ///< quaternion norm too far from 1 to be an attitude
-  bad_noise,            ///< a noise sigma that is not finite and positive
+  bad_noise,            ///< a noise sigma or a limit of the configuration not finite and positive
   singular_innovation,  ///< innovation covariance S not positive definite
   not_initialised,      ///< the filter has no state yet
   stale_sample,         ///< time tag older than the filter can still use
@@ -20,6 +20,10 @@ enum class Status : std::uint8_t {
   covariance_repaired,  ///< P had lost symmetry or definiteness and was repaired
   not_rotation_matrix,  ///< a rotation handed in is not orthonormal with determinant +1
   specific_force_out_of_range,  ///< |specific force| above the configured accelerometer range
+  bad_covariance,       ///< a covariance handed in (an initial P) is not symmetric positive definite
+  no_steady_state,      ///< the steady-state Riccati equation (DARE) has no finite solution
+  isolated,             ///< the sensor is failed: the sample was tested against the gate, not fused
+  stuck,                ///< the sensor repeats one value: the sample was not fused
 };
 
 constexpr const char* to_string(Status s) {
@@ -30,7 +34,7 @@ constexpr const char* to_string(Status s) {
     case Status::bad_dt: return "sample interval not positive or too long";
     case Status::rate_out_of_range: return "angular rate outside the gyro range";
     case Status::not_unit_quaternion: return "quaternion is not of unit norm";
-    case Status::bad_noise: return "noise sigma not finite and positive";
+    case Status::bad_noise: return "noise sigma or configured limit not finite and positive";
     case Status::singular_innovation: return "innovation covariance not positive definite";
     case Status::not_initialised: return "filter not initialised";
     case Status::stale_sample: return "sample too old to fuse";
@@ -38,6 +42,10 @@ constexpr const char* to_string(Status s) {
     case Status::covariance_repaired: return "covariance repaired";
     case Status::not_rotation_matrix: return "rotation matrix not orthonormal";
     case Status::specific_force_out_of_range: return "specific force outside the accelerometer range";
+    case Status::bad_covariance: return "covariance not symmetric positive definite";
+    case Status::no_steady_state: return "no steady-state (DARE) solution";
+    case Status::isolated: return "sensor isolated: tested, not fused";
+    case Status::stuck: return "sensor stuck on one value: not fused";
   }
   return "unknown status";
 }

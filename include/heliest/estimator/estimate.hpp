@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "heliest/common/status.hpp"
+#include "heliest/common/time.hpp"
 #include "heliest/math/euler.hpp"
 #include "heliest/math/quaternion.hpp"
 #include "heliest/math/types.hpp"
@@ -40,13 +41,10 @@ struct SensorStatus {
   Status last = Status::not_initialised;  ///< outcome of the latest sample
   float last_nis = 0.0f;   ///< normalised innovation squared of the latest update (fused or gated)
   std::uint8_t nis_dof = 0;  ///< its degrees of freedom (chi-square dof when consistent)
-  std::uint64_t last_time_us = 0;         ///< time tag of the latest sample that was used
-  bool timed_out = true;                  ///< no usable sample for timeout_periods nominal periods
-  bool failed = false;                    ///< isolated: gated persistently, not fused until it recovers
-  bool is_stuck = false;                  ///< isolated: repeating one value
-  std::uint16_t gated_run = 0;            ///< consecutive gated samples
-  std::uint16_t consistent_run = 0;       ///< consecutive samples inside the gate (while failed)
-  std::uint16_t same_run = 0;             ///< consecutive samples equal to the previous one
+  TimeUs last_time_us = 0;                ///< time tag of the latest sample that was used
+  bool timed_out = true;                  ///< now: no usable sample for timeout_periods nominal periods
+  bool failed = false;                    ///< now: isolated, gated persistently, not fused until it recovers
+  bool is_stuck = false;                  ///< now: isolated, repeating one value
 
   SensorHealth health() const {
     if (is_stuck) return SensorHealth::stuck;
@@ -61,28 +59,40 @@ enum class EstimatorMode : std::uint8_t {
   navigating,            ///< both filters running
 };
 
-/// Health flags (bit set = condition present).
+/// Health flags (bit set = condition present). Two words: Estimate::flags_now holds the conditions
+/// true at this step (timeouts, isolated sensors), Estimate::flags_latched those that happened at
+/// least once since start (never cleared). Each bit belongs to one word only; the bit positions are
+/// distinct so that flags_now | flags_latched is the old single word.
 enum EstimatorFlag : std::uint32_t {
-  flag_imu_gap = 1u << 0,            ///< an IMU gap above max_imu_gap_us forced a re-initialisation
-  flag_imu_timeout = 1u << 1,
-  flag_inclinometer_timeout = 1u << 2,
-  flag_compass_timeout = 1u << 3,
-  flag_gps_timeout = 1u << 4,
-  flag_samples_dropped = 1u << 5,    ///< some ring buffer overflowed since start
-  flag_bad_input = 1u << 6,          ///< some sample was invalid since start
+  flag_imu_gap = 1u << 0,            ///< latched: an IMU gap above max_imu_gap_us forced a re-initialisation
+  flag_imu_timeout = 1u << 1,        ///< now: no IMU sample for timeout_periods periods before `now`
+  flag_inclinometer_timeout = 1u << 2, ///< now
+  flag_compass_timeout = 1u << 3,      ///< now
+  flag_gps_timeout = 1u << 4,          ///< now
+  flag_samples_dropped = 1u << 5,    ///< latched: some ring buffer overflowed
+  flag_bad_input = 1u << 6,          ///< latched: some sample was invalid
   flag_inclinometer_failed = 1u << 7,  ///< now: inclinometers failed or stuck (isolated)
   flag_compass_failed = 1u << 8,       ///< now: compass failed or stuck (isolated)
   flag_gps_failed = 1u << 9,           ///< now: GPS failed or stuck (isolated)
-  flag_imu_saturated = 1u << 10,       ///< since start: some IMU sample was beyond the gyro or accelerometer range
-  flag_covariance_repaired = 1u << 11, ///< since start: a P or the quaternion failed the integrity check and was repaired
-  flag_attitude_reset = 1u << 12,      ///< since start: the attitude was suspected and its P re-opened
+  flag_imu_saturated = 1u << 10,       ///< latched: some IMU sample was beyond the gyro or accelerometer range
+  flag_covariance_repaired = 1u << 11, ///< latched: a P or the quaternion failed the integrity check and was repaired
+  flag_attitude_reset = 1u << 12,      ///< latched: the attitude was suspected and its P re-opened
 };
+
+/// The bits of each word.
+inline constexpr std::uint32_t flags_now_mask = flag_imu_timeout | flag_inclinometer_timeout | flag_compass_timeout |
+                                                flag_gps_timeout | flag_inclinometer_failed | flag_compass_failed |
+                                                flag_gps_failed;
+inline constexpr std::uint32_t flags_latched_mask = flag_imu_gap | flag_samples_dropped | flag_bad_input |
+                                                    flag_imu_saturated | flag_covariance_repaired | flag_attitude_reset;
 
 template <typename Scalar>
 struct Estimate {
-  std::uint64_t time_us = 0;  ///< time of the last IMU step
+  TimeUs time_us = 0;  ///< time of validity: the last IMU step
+  TimeUs now_us = 0;   ///< the `now` step() was given (timeouts are judged against it)
   EstimatorMode mode = EstimatorMode::waiting_for_attitude;
-  std::uint32_t flags = 0;  ///< EstimatorFlag bits
+  std::uint32_t flags_now = 0;      ///< EstimatorFlag bits true at this step (flags_now_mask)
+  std::uint32_t flags_latched = 0;  ///< EstimatorFlag bits set once since start (flags_latched_mask)
   std::uint32_t steps = 0;  ///< IMU steps taken
   std::uint32_t imu_gaps = 0;       ///< IMU gaps bridged by holding the last sample
   std::uint32_t reinitialisations = 0;  ///< re-alignments after gaps beyond max_imu_gap_us

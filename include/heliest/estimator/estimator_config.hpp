@@ -4,6 +4,8 @@
 #include <cstdint>
 
 #include "heliest/attitude/attitude_filter_config.hpp"
+#include "heliest/common/constants.hpp"
+#include "heliest/common/time.hpp"
 #include "heliest/translation/translation_filter_config.hpp"
 
 namespace heliest {
@@ -28,14 +30,15 @@ struct EstimatorConfig {
 
   // Rates. The paper gives none; these are the C-MIGITS's (100 Hz increments, 1 Hz GPS) and a 10 Hz
   // compass and inclinometers. The IMU drives the base step; the others are fused when due.
-  Scalar imu_period = Scalar(0.01);            ///< s: nominal IMU interval (a sample's dt of 0 means this)
-  Scalar attitude_sensor_period = Scalar(0.1); ///< s: nominal compass / inclinometer interval
-  Scalar gps_period = Scalar(1.0);             ///< s: nominal GPS interval
+  TimeUs imu_period_us = 10000;              ///< nominal IMU interval (a sample's dt of 0 means this)
+  TimeUs attitude_sensor_period_us = 100000; ///< nominal compass / inclinometer interval
+  TimeUs gps_period_us = 1000000;            ///< nominal GPS interval
 
   // Timing.
-  std::uint32_t max_latency_us = 300000;  ///< how late an aiding sample may arrive and still be fused
-  std::uint32_t max_imu_gap_us = 200000;  ///< a longer IMU gap re-initialises the estimator
-  /// A sensor silent for this many nominal periods is reported as timed out.
+  TimeUs max_latency_us = 300000;  ///< how late an aiding sample may arrive and still be fused
+  TimeUs max_imu_gap_us = 200000;  ///< a longer IMU gap re-initialises the estimator
+  /// A sensor without a usable sample for this many nominal periods before step()'s `now` is
+  /// reported as timed out (the IMU included).
   std::uint32_t timeout_periods = 5;
 
   // Faults.
@@ -43,14 +46,16 @@ struct EstimatorConfig {
   SensorHealthConfig gps_health{3, 2, 0};  // 1 Hz: isolate within 3 s, trust again after 2 good fixes
   /// Per-axis sensor ranges: an IMU sample with an axis at or beyond them (a saturated sensor outputs
   /// its full-scale value) is rejected, counted and bridged like a lost sample. The QRS11-100's
-  /// +-100 deg/s; the accelerometers' +-10 g.
-  Scalar gyro_range = Scalar(100.0 * deg);        ///< rad/s
-  Scalar accelerometer_range = Scalar(10.0 * 9.80665);                  ///< m/s^2
-  /// Attitude divergence monitor: when the moving average over attitude_nis_window fused samples
-  /// of one attitude sensor's NIS per degree of freedom (1 when consistent) exceeds
-  /// attitude_nis_limit, the attitude covariance is re-opened (0: off). For a consistent filter the
-  /// average is about Gamma-distributed with shape 2 x 20 / dof: above 3 with probability below
-  /// 1e-12 per sample.
+  /// +-100 deg/s; the accelerometers' +-10 g. (AttitudeFilterConfig::max_rate_norm is a different
+  /// limit: a sanity bound on the norm of the rate, far above these.)
+  Scalar gyro_range_per_axis = Scalar(100.0 * deg);       ///< rad/s
+  Scalar accelerometer_range_per_axis = Scalar(10.0 * g0); ///< m/s^2
+  /// Attitude divergence monitor (divergence_monitor.hpp): per attitude sensor, an exponential
+  /// average of its fused samples' NIS per degree of freedom (1 when consistent), each sample
+  /// weighted 1/attitude_nis_window (20: about 2 x 20 - 1 = 39 effective samples). Above
+  /// attitude_nis_limit the attitude covariance is re-opened (0: off). For a consistent filter the
+  /// average is about Gamma-distributed with mean 1 and shape 19.5 x dof: above 3 with probability
+  /// about 1e-9 per fused compass sample (1 dof) and 2e-17 per inclinometer sample (2 dof).
   Scalar attitude_nis_limit = Scalar(3);
   std::uint16_t attitude_nis_window = 20;
   /// After every step check the quaternion's norm and both P (symmetric, positive diagonal,

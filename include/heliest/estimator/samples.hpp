@@ -1,10 +1,11 @@
 #pragma once
 // Sensor samples handed to the Estimator, each with the time of validity its source tagged it with.
-// Times are integer microseconds on one clock (the sensor unit's, e.g. the C-MIGITS time tag), so
-// that ordering and latency are exact.
+// Times are heliest::TimeUs (signed 64-bit integer microseconds) on one clock (the sensor unit's,
+// e.g. the C-MIGITS time tag), so that ordering and latency are exact.
 
 #include <cstdint>
 
+#include "heliest/common/time.hpp"
 #include "heliest/math/types.hpp"
 
 namespace heliest {
@@ -14,7 +15,7 @@ namespace heliest {
 /// measured at time_us.
 template <typename Scalar>
 struct ImuSample {
-  std::uint64_t time_us = 0;
+  TimeUs time_us = 0;
   Scalar dt = Scalar(0);  ///< s, the integration interval; 0 means the configured IMU period
   Vector3<Scalar> delta_theta = Vector3<Scalar>::Zero();     ///< rad, body axes (or rad/s)
   Vector3<Scalar> delta_velocity = Vector3<Scalar>::Zero();  ///< m/s, body axes (or m/s^2)
@@ -24,7 +25,7 @@ struct ImuSample {
 /// Two-axis inclinometer: roll phi and pitch theta, rad.
 template <typename Scalar>
 struct InclinometerSample {
-  std::uint64_t time_us = 0;
+  TimeUs time_us = 0;
   Scalar roll = Scalar(0);
   Scalar pitch = Scalar(0);
 };
@@ -32,7 +33,7 @@ struct InclinometerSample {
 /// Compass: yaw psi (heading, clockwise from north), rad.
 template <typename Scalar>
 struct CompassSample {
-  std::uint64_t time_us = 0;
+  TimeUs time_us = 0;
   Scalar yaw = Scalar(0);
 };
 
@@ -41,7 +42,7 @@ struct CompassSample {
 /// and altitude.
 template <typename Scalar>
 struct GpsSample {
-  std::uint64_t time_us = 0;  ///< time of validity of the fix (it usually arrives later)
+  TimeUs time_us = 0;  ///< time of validity of the fix (it usually arrives later)
   Vector3<Scalar> position = Vector3<Scalar>::Zero();
   Scalar sigma = Scalar(0);  ///< m per axis; 0 means the configured sigma
 };

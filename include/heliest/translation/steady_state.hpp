@@ -103,7 +103,7 @@ DiscreteSteadyState<Scalar> steady_state_translation_discrete(Scalar Q, Scalar s
   }
   if (s.iterations > max_iterations) s.iterations = max_iterations;
   if (!X.allFinite()) {
-    s.status = Status::singular_innovation;
+    s.status = Status::no_steady_state;
     return s;
   }
   s.P_prior = X;

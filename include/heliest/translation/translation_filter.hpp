@@ -59,6 +59,13 @@ class TranslationFilter {
   /// An invalid config is kept and reported by initialise() (and by set_config()).
   explicit TranslationFilter(const Config& config = Config()) { config_status_ = set_config(config); }
 
+  /// Forgets the state and the counters (as newly constructed with the same config, without
+  /// validating it again): initialise() starts it anew.
+  void reset() {
+    initialised_ = false;
+    counters_ = {};
+  }
+
   /// Starts at position r0 (m, NED) and velocity u0 (m/s) with the configured diagonal covariance.
   Status initialise(const Vec3& r0, const Vec3& u0 = Vec3::Zero()) {
     Vector6<Scalar> d;
@@ -73,7 +80,7 @@ class TranslationFilter {
     if (config_status_ != Status::ok) return config_status_;
     if (!is_finite(r0) || !is_finite(u0) || !is_finite(P0)) return Status::non_finite_input;
     const Mat6 Ps = (P0 + P0.transpose()) / Scalar(2);
-    if (!config_.fixed_gain && Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::singular_innovation;
+    if (!config_.fixed_gain && Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::bad_covariance;
     r_ = r0;
     u_ = u0;
     P_ = config_.fixed_gain ? per_axis(steady_.P_posterior) : Ps;
@@ -204,6 +211,8 @@ class TranslationFilter {
   bool initialised() const { return initialised_; }
   const TranslationCounters& counters() const { return counters_; }
   const Config& config() const { return config_; }
+  /// Status::ok, or why the config given to the constructor (or the last set_config()) is unusable.
+  Status config_status() const { return config_status_; }
 
   /// Replaces the settings (the state is kept; in fixed-gain mode P follows the new steady state).
   /// Rejects non-finite or non-positive noise figures and limits with Status::bad_noise.
