@@ -29,14 +29,14 @@ heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s) {
   set(c.attitude.sigma_compass, s.sigma_attitude);
   set(c.translation.sigma_q, s.sigma_q);
   set(c.translation.sigma_gps, s.sigma_gps);
-  c.imu_period = 1.0 / s.imu_rate;
-  c.attitude_sensor_period = 1.0 / std::max(s.inclinometer_rate, s.compass_rate);
-  c.gps_period = 1.0 / s.gps_rate;
-  c.translation.gps_period = c.gps_period;
+  c.imu_period_us = heliest::from_seconds(1.0 / s.imu_rate);
+  c.attitude_sensor_period_us = heliest::from_seconds(1.0 / std::max(s.inclinometer_rate, s.compass_rate));
+  c.gps_period_us = heliest::from_seconds(1.0 / s.gps_rate);
+  c.translation.gps_period = 1.0 / s.gps_rate;
   return c;
 }
 
-std::uint64_t to_microseconds(double t) { return static_cast<std::uint64_t>(std::llround(t * 1e6)); }
+heliest::TimeUs to_microseconds(double t) { return heliest::from_seconds(t); }
 
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb) {
   const Euler e = euler_from_quaternion(q_nb);
@@ -70,9 +70,11 @@ void EstimatorObserver::on_start(double, const RigidState& s) {
 }
 
 void EstimatorObserver::on_sample(const SensorSample& sample) {
+  heliest::TimeUs now = 0;  // the simulation time the sample arrives at: the loop's clock
   std::visit([&](const auto& v) {
     using T = std::decay_t<decltype(v)>;
-    const std::uint64_t us = to_microseconds(v.t_valid);
+    const heliest::TimeUs us = to_microseconds(v.t_valid);
+    now = to_microseconds(v.t_arrival);
     if constexpr (std::is_same_v<T, ImuSample>) {
       heliest::ImuSample<double> s;
       s.time_us = us;
@@ -94,7 +96,7 @@ void EstimatorObserver::on_sample(const SensorSample& sample) {
   }, sample);
   // One step per IMU sample; after an aiding sample the step takes no IMU sample and only fuses what
   // is due, so an attitude sample arriving with (just after) its IMU step is used at once.
-  estimator_.step();
+  estimator_.step(now);
 }
 
 bool EstimatorObserver::estimate(double t, ObservedState& out) const {

@@ -22,7 +22,7 @@ enum class InputKind {
 // Pushes m, tagged t_us, into est. A fix is placed about `frame`; when it is empty the first fix
 // becomes its origin.
 template <class Est>
-InputKind push_message(Est& est, const can::AnyMessage& m, std::uint64_t t_us, std::optional<can::LocalFrame>& frame) {
+InputKind push_message(Est& est, const can::AnyMessage& m, TimeUs t_us, std::optional<can::LocalFrame>& frame) {
   if (const auto* x = std::get_if<can::ImuIncrement>(&m)) {
     ImuSample<double> s;
     s.time_us = t_us;

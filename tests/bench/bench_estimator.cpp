@@ -15,7 +15,7 @@ void Step(benchmark::State& state) {
   cfg.attitude.gate_compass = cfg.attitude.gate_inclinometer = cfg.translation.gate_gps = S(0);
   heliest::Estimator<S> est(cfg);
   est.initialise(heliest::Quaternion<S>(), heliest::Vector3<S>::Zero());
-  std::uint64_t t = 0;
+  heliest::TimeUs t = 0;
   heliest::ImuSample<S> imu;
   imu.dt = S(0.01);
   imu.delta_theta = heliest::Vector3<S>(S(1e-3), S(-2e-3), S(5e-4));
@@ -29,7 +29,7 @@ void Step(benchmark::State& state) {
       est.push(heliest::CompassSample<S>{t, S(0)});
     }
     if (extra == kGps) est.push(heliest::GpsSample<S>{t - 2000, heliest::Vector3<S>::Zero(), S(0)});
-    benchmark::DoNotOptimize(est.step());
+    benchmark::DoNotOptimize(est.step(t));
   }
 }
 

@@ -36,7 +36,7 @@ TEST(EstimatorStatus, EveryHealthCombinationRoundTrips) {
           set_health(e.compass, cmp);
           set_health(e.gps, gps);
           e.imu.timed_out = f & 8;
-          e.flags = (f & 1 ? flag_imu_saturated : 0u) | (f & 2 ? flag_covariance_repaired : 0u) |
+          e.flags_latched = (f & 1 ? flag_imu_saturated : 0u) | (f & 2 ? flag_covariance_repaired : 0u) |
                     (f & 4 ? flag_attitude_reset : 0u);
           e.gps.fused = 70000u + unsigned(cases);  // wraps modulo 2^16 on the wire
           e.translation_variance << 0.09f, 0.16f, 0.25f, 0.01f, 0.04f, 0.04f;

@@ -29,27 +29,28 @@ class EstimatorBackend {
   std::uint8_t init(const Quat& q0, const Vec3& r0) { return code(estimator_.initialise(q0, r0)); }
 
   void step(const heliest_fw_input& in, heliest_fw_output& out) {
+    const auto t = static_cast<heliest::TimeUs>(in.time_us);
     heliest::ImuSample<float> imu;
-    imu.time_us = in.time_us;
+    imu.time_us = t;
     imu.dt = in.dt;
     imu.delta_theta = Vec3(in.delta_theta[0], in.delta_theta[1], in.delta_theta[2]);
     imu.delta_velocity = Vec3(in.delta_velocity[0], in.delta_velocity[1], in.delta_velocity[2]);
     estimator_.push(imu);
-    if (in.has_inclinometers) estimator_.push(heliest::InclinometerSample<float>{in.time_us, in.roll, in.pitch});
-    if (in.has_compass) estimator_.push(heliest::CompassSample<float>{in.time_us, in.yaw});
+    if (in.has_inclinometers) estimator_.push(heliest::InclinometerSample<float>{t, in.roll, in.pitch});
+    if (in.has_compass) estimator_.push(heliest::CompassSample<float>{t, in.yaw});
     if (in.has_gps) {
       heliest::GpsSample<float> gps;
-      gps.time_us = in.time_us;
+      gps.time_us = t;
       gps.position = Vec3(in.gps_ned[0], in.gps_ned[1], in.gps_ned[2]);
       estimator_.push(gps);
     }
-    const heliest::Estimate<float>& e = estimator_.step();
+    const heliest::Estimate<float>& e = estimator_.step(t);
     for (int i = 0; i < 4; ++i) out.quaternion[i] = e.attitude[i];
     for (int i = 0; i < 3; ++i) {
       out.position[i] = e.position(i);
       out.velocity[i] = e.velocity(i);
     }
-    out.flags = e.flags;
+    out.flags = e.flags_now | e.flags_latched;
     out.mode = static_cast<std::uint8_t>(e.mode);
     out.status = code(e.imu.last);
   }

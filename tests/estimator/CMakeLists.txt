@@ -2,3 +2,6 @@ heliest_add_test(test_estimator SOURCES test_dead_reckoning.cpp test_estimator.c
 heliest_add_test(test_estimator_no_alloc SOURCES test_estimator_no_alloc.cpp)
 target_compile_definitions(test_estimator_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 heliest_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp test_integrity.cpp)
+# The Estimator's parts, each on its own (one small translation unit each).
+heliest_add_test(test_estimator_parts SOURCES test_estimator_parts.cpp test_divergence_monitor.cpp
+                 test_estimator_clock.cpp)

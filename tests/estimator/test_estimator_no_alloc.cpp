@@ -24,7 +24,7 @@ void run() {
   for (int k = 1; k <= 1000; ++k) imu.push_back(feed.imu<S>(k));
   const long before = allocations.load();
   Eigen::internal::set_is_malloc_allowed(false);
-  std::uint64_t offset = 0;
+  heliest::TimeUs offset = 0;
   for (int step = 0; step < 100000; ++step) {
     const int k = step % 1000;
     if (k == 0 && step) offset += 10000000;
@@ -36,7 +36,7 @@ void run() {
       est->push(heliest::CompassSample<S>{s.time_us, S(0.3)});
     }
     if (k % 100 == 0) est->push(heliest::GpsSample<S>{s.time_us - 2000, heliest::Vector3<S>::Zero(), S(0)});
-    const auto& e = est->step();
+    const auto& e = est->step(s.time_us);
     if (e.steps == 0) std::abort();
   }
   Eigen::internal::set_is_malloc_allowed(true);

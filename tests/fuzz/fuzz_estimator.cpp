@@ -58,9 +58,11 @@ void run(const std::uint8_t* data, std::size_t size) {
   heliest::Estimator<Scalar> est;
   heliest_fuzz::RecordReader in(data, size);
   Record r;
-  std::uint64_t t = 0;
+  heliest::TimeUs t = 0;
   while (in.next(r)) {
-    t += static_cast<std::uint64_t>(static_cast<std::int64_t>(r.dt_us));  // wraps: hostile times too
+    // Wraps (modulo 2^64, done unsigned): hostile times too, beyond +-2^62 included.
+    t = static_cast<heliest::TimeUs>(static_cast<std::uint64_t>(t) +
+                                     static_cast<std::uint64_t>(static_cast<std::int64_t>(r.dt_us)));
     const auto f = [&](int i) { return static_cast<Scalar>(r.field[i]); };
     switch (r.kind & 3U) {
       case heliest_fuzz::kImu: {
@@ -71,7 +73,7 @@ void run(const std::uint8_t* data, std::size_t size) {
         s.delta_velocity << f(4), f(5), f(6);
         s.rates = (r.kind & heliest_fuzz::kRatesBit) != 0;
         est.push(s);
-        check(est.step());
+        check(est.step(t));
         break;
       }
       case heliest_fuzz::kInclinometer: {
@@ -97,9 +99,9 @@ void run(const std::uint8_t* data, std::size_t size) {
         est.push(s);
       }
     }
-    if (r.kind & heliest_fuzz::kExtraStepBit) check(est.step());
+    if (r.kind & heliest_fuzz::kExtraStepBit) check(est.step(t));
   }
-  check(est.step());
+  check(est.step(t));
 }
 
 }  // namespace

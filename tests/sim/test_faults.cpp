@@ -252,14 +252,14 @@ TEST(FaultInjection, EstimatorCoastsThroughAGpsOutage) {
   bool timed_out = false;
   std::uint32_t gated_before = 0;
   for (std::size_t i = 0; i < f.t.size(); ++i) {
-    if (f.t[i] > 30 && f.t[i] < 80) timed_out |= (f.est[i].flags & heliest::flag_gps_timeout) != 0;
+    if (f.t[i] > 30 && f.t[i] < 80) timed_out |= (f.est[i].flags_now & heliest::flag_gps_timeout) != 0;
     if (std::abs(f.t[i] - 79.9) < 1e-6) gated_before = f.est[i].gps.gated;
   }
   const auto& last = f.est.back();
   EXPECT_TRUE(timed_out);
   EXPECT_EQ(last.gps.gated, gated_before);  // the first fix back and the ones after passed the gate
   EXPECT_EQ(last.gps.failures, 0u);
-  EXPECT_EQ(last.flags & heliest::flag_gps_timeout, 0u);
+  EXPECT_EQ(last.flags_now & heliest::flag_gps_timeout, 0u);
   // Outside the outage and 5 s of recovery. (During it the simulator's attitude errors tilt
   // gravity into the accelerometers by more than sigma_q covers: reported, not bounded.)
   const double fc = beyond_3sigma(clean, 2), ff = (beyond_3sigma(f, 2, 20) + beyond_3sigma(f, 85)) / 2;
@@ -304,7 +304,7 @@ TEST(FaultInjection, EstimatorIsolatesAStuckInclinometer) {
   EXPECT_TRUE(all_healthy(f));
   double failed_at = -1, back_at = -1;
   for (std::size_t i = 0; i < f.t.size(); ++i) {
-    const bool failed = f.est[i].flags & heliest::flag_inclinometer_failed;
+    const bool failed = f.est[i].flags_now & heliest::flag_inclinometer_failed;
     if (failed && failed_at < 0) failed_at = f.t[i];
     if (failed_at > 0 && !failed && back_at < 0) back_at = f.t[i];
   }

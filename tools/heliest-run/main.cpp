@@ -68,7 +68,7 @@ std::string estimate_row(const Estimate<double>& e) {
   for (int i = 0; i < 3; ++i) put(s, e.gyro_bias[i]);
   for (int i = 0; i < 3; ++i) put(s, e.position[i]);
   for (int i = 0; i < 3; ++i) put(s, e.velocity[i]);
-  s += "," + std::to_string(e.flags) + "\n";
+  s += "," + std::to_string(e.flags_now | e.flags_latched) + "\n";
   return s;
 }
 
@@ -214,7 +214,8 @@ int main(int argc, char** argv) {
     if (kind == can_io::InputKind::kNoFix) ++counts.no_fix;
     if (kind == can_io::InputKind::kNotInput) ++counts.not_inputs;
     if (kind == can_io::InputKind::kImu) {
-      const Estimate<double>& e = est.step();  // the fixed-rate loop: one step per increment
+      // The fixed-rate loop: one step per increment; now = the latest time tag (no other clock here).
+      const Estimate<double>& e = est.step(static_cast<TimeUs>(t_us));
       out << estimate_row(e);
       if (publisher.is_open() && e.steps % publish_every == 0 && frame &&
           e.mode == EstimatorMode::navigating) {
@@ -253,7 +254,7 @@ int main(int argc, char** argv) {
   std::cerr << "heliest-run: estimator: steps " << e.steps << ", mode " << mode_name(e.mode)
             << ", IMU gaps bridged " << e.imu_gaps << ", re-initialisations " << e.reinitialisations
             << ", covariance repairs " << e.covariance_repairs << ", attitude resets " << e.attitude_resets
-            << ", translation resets " << e.translation_resets << ", flags 0x" << std::hex << e.flags << std::dec
+            << ", translation resets " << e.translation_resets << ", flags 0x" << std::hex << (e.flags_now | e.flags_latched) << std::dec
             << "\n";
   print_sensor(std::cerr, "imu", e.imu);
   print_sensor(std::cerr, "inclinometers", e.inclinometer);

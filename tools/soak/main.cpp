@@ -174,10 +174,11 @@ int main(int argc, char** argv) {
   std::string line;
 
   auto consume = [&](const can::AnyMessage& m, double t) {
-    const io::InputKind kind = io::push_message(est, m, static_cast<std::uint64_t>(std::llround(t * 1e6)), frame);
+    const heliest::TimeUs t_us = heliest::from_seconds(t);
+    const io::InputKind kind = io::push_message(est, m, t_us, frame);
     if (kind == io::InputKind::kImu) {
       ++pushed[0];
-      est.step();
+      est.step(t_us);  // now = the latest time tag, as heliest-run does
     } else if (kind == io::InputKind::kAiding) {
       ++pushed[std::holds_alternative<can::Inclinometers>(m) ? 1 : std::holds_alternative<can::CompassYaw>(m) ? 2 : 3];
     }
@@ -299,7 +300,7 @@ int main(int argc, char** argv) {
      << malformed << ", \"records\": " << records << ", \"decoded\": " << decode.decoded() << ", \"rejected\": "
      << decode.rejected() << ", \"time_tag_rejected\": " << time_rejected << ", \"increments_lost\": "
      << tags.stats().missing_increments << ",\n  \"estimator\": {\"steps\": " << e.steps << ", \"imu_gaps\": "
-     << e.imu_gaps << ", \"reinitialisations\": " << e.reinitialisations << ", \"flags\": " << e.flags;
+     << e.imu_gaps << ", \"reinitialisations\": " << e.reinitialisations << ", \"flags\": " << (e.flags_now | e.flags_latched);
   for (int i = 0; i < 4; ++i)
     js << ", \"" << names[i] << "\": {\"received\": " << st[i]->received << ", \"fused\": " << st[i]->fused
        << ", \"gated\": " << st[i]->gated << ", \"invalid\": " << st[i]->invalid << ", \"isolated\": "

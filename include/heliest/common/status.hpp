@@ -24,6 +24,7 @@ enum class Status : std::uint8_t {
   no_steady_state,      ///< the steady-state Riccati equation (DARE) has no finite solution
   isolated,             ///< the sensor is failed: the sample was tested against the gate, not fused
   stuck,                ///< the sensor repeats one value: the sample was not fused
+  bad_time,             ///< time tag outside +-2^62 us (differences of such times would overflow)
 };
 
 constexpr const char* to_string(Status s) {
@@ -46,6 +47,7 @@ constexpr const char* to_string(Status s) {
     case Status::no_steady_state: return "no steady-state (DARE) solution";
     case Status::isolated: return "sensor isolated: tested, not fused";
     case Status::stuck: return "sensor stuck on one value: not fused";
+    case Status::bad_time: return "time tag out of range";
   }
   return "unknown status";
 }

@@ -8,8 +8,8 @@
 // The parts, one header each (docs/estimator.md): input_queues.hpp (rings and their accounting),
 // imu_check.hpp (IMU validation, gaps), step_history.hpp (past steps for late samples),
 // sensor_health.hpp (gated runs, isolation, stuck, recovery, timeouts), divergence_monitor.hpp,
-// alignment.hpp (alignment and the re-initialisation carry), integrity_guard.hpp. This file only
-// orders them.
+// alignment.hpp (alignment and the re-initialisation carry), integrity_guard.hpp, accounting.hpp
+// (the per-sensor counts and the published Estimate). This file only orders them.
 //
 // The clock. step(now) is called by the loop's timer; `now` is the present on the clock of the
 // samples' time tags (the sensor unit's). A host that stamps nothing itself maps its monotonic
@@ -23,6 +23,7 @@
 #include <cstddef>
 
 #include "heliest/attitude/attitude_filter.hpp"
+#include "heliest/estimator/accounting.hpp"
 #include "heliest/estimator/alignment.hpp"
 #include "heliest/estimator/dead_reckoning.hpp"
 #include "heliest/estimator/divergence_monitor.hpp"
@@ -57,10 +58,12 @@ class Estimator {
   /// The loop (section 4): every queued IMU sample is one base step, then every aiding sample the
   /// IMU has reached is fused in time order; the estimate is published with timeouts against now.
   const Estimate<Scalar>& step(TimeUs now) {
+    if (!time_in_range(now)) now = last_imu_us_;
     ImuSample<Scalar> s;
     while (inputs_.imu().pop(s)) process_imu(s);
-    for (Sensor k; (k = inputs_.next_due(last_imu_us_, mode_ == EstimatorMode::waiting_for_attitude)) != Sensor::none;)
-      fuse(k);
+    // Aligning, every queued sample is due (they are what aligns the attitude).
+    const auto next = [&] { return inputs_.next_due(last_imu_us_, mode_ == EstimatorMode::waiting_for_attitude); };
+    for (Sensor k = next(); k != Sensor::none; k = next()) fuse(k);
     if (config_.check_integrity) check_integrity();
     publish(now);
     return estimate_;
@@ -88,17 +91,21 @@ class Estimator {
 
   void process_imu(const ImuSample<Scalar>& s) {
     SensorStatus& st = status(Sensor::imu);
+    if (!time_in_range(s.time_us)) return count(st, Status::bad_time, st.invalid);
     if (have_imu_ && s.time_us <= last_imu_us_) return count(st, Status::out_of_order, st.out_of_order);
     const Scalar dt = s.dt > Scalar(0) ? s.dt : seconds<Scalar>(config_.imu_period_us);
     const Status valid = check_imu(s, dt, config_.gyro_range_per_axis, config_.accelerometer_range_per_axis);
     if (valid == Status::non_finite_input) return count(st, valid, st.invalid);
-    if (valid != Status::ok) return latch(flag_imu_saturated), count(st, valid, st.saturated);  // bridged as lost
+    if (valid != Status::ok) return latch(flag_imu_saturated), count(st, valid, st.saturated);  // lost: bridged
     Scalar missing = Scalar(0);
-    const ImuInterval gap = have_imu_ ? classify_interval(last_imu_us_, s.time_us, dt, config_.max_imu_gap_us, missing)
-                                      : ImuInterval::on_time;
+    const ImuInterval gap =
+        have_imu_ ? classify_interval(last_imu_us_, s.time_us, dt, config_.max_imu_gap_us, missing) : ImuInterval::on_time;
     if (gap == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
-    if (mode_ == EstimatorMode::waiting_for_attitude) return accept_imu(s, dt), count(st, Status::not_initialised, st.unused);
-    if (gap == ImuInterval::lost_frames) {  // hold the last sample's rate and acceleration over the frames lost
+    if (mode_ == EstimatorMode::waiting_for_attitude) {
+      accept_imu(s, dt);
+      return count(st, Status::not_initialised, st.unused);
+    }
+    if (gap == ImuInterval::lost_frames) {  // hold the last sample's rate and acceleration over the lost frames
       ++estimate_.imu_gaps;
       const Scalar scale = last_imu_.rates ? Scalar(1) : missing / last_dt_;
       propagate(last_imu_.delta_theta * scale, last_imu_.delta_velocity * scale, last_imu_.rates, missing);
@@ -107,14 +114,17 @@ class Estimator {
       return count(st, ps, st.invalid);
     accept_imu(s, dt);
     const bool pos = translation_.initialised();
-    history_.record({s.time_us, dt, attitude_.quaternion(), pos ? translation_.position() : Vec3::Zero(),
-                     pos ? translation_.velocity() : Vec3::Zero(), pos ? translation_.acceleration() : Vec3::Zero(), pos});
+    const Vec3 zero = Vec3::Zero();
+    history_.record({s.time_us, dt, attitude_.quaternion(), pos ? translation_.position() : zero,
+                     pos ? translation_.velocity() : zero, pos ? translation_.acceleration() : zero, pos});
     ++estimate_.steps;
     st.last_time_us = s.time_us;
     count(st, Status::ok, st.fused);
   }
 
-  void accept_imu(const ImuSample<Scalar>& s, Scalar dt) { last_imu_ = s, last_dt_ = dt, last_imu_us_ = s.time_us, have_imu_ = true; }
+  void accept_imu(const ImuSample<Scalar>& s, Scalar dt) {
+    last_imu_ = s, last_dt_ = dt, last_imu_us_ = s.time_us, have_imu_ = true;
+  }
 
   /// The attitude decides whether the step is taken; a translational step the filter refuses
   /// (absurd specific force) is counted there and flagged.
@@ -140,6 +150,7 @@ class Estimator {
   /// Order, staleness (against the IMU's time) and finiteness; true when the sample may be used.
   bool admissible(Sensor k, TimeUs t, bool finite) {
     SensorStatus& st = status(k);
+    if (!time_in_range(t)) return count(st, Status::bad_time, st.invalid), false;
     if (have_last_[index(k)] && t <= st.last_time_us) return count(st, Status::out_of_order, st.out_of_order), false;
     if (mode_ != EstimatorMode::waiting_for_attitude && last_imu_us_ - t > config_.max_latency_us)
       return count(st, Status::stale_sample, st.stale), false;
@@ -153,25 +164,33 @@ class Estimator {
   /// The stuck detector (not while aligning); true when the sample is stuck (counted, dropped).
   bool stuck(Sensor k, const Vec3& value) {
     if (mode_ == EstimatorMode::waiting_for_attitude) return false;
-    if (health_[index(k)].stuck(value == last_value_[index(k)])) return count(status(k), Status::stuck, status(k).stuck), true;
-    last_value_[index(k)] = value;
-    return false;
+    const bool stuck = health_[index(k)].stuck(value == last_value_[index(k)]);
+    if (stuck) count(status(k), Status::stuck, status(k).stuck);
+    else last_value_[index(k)] = value;
+    return stuck;
   }
 
   void fuse_inclinometer(const InclinometerSample<Scalar>& s) {
     if (!admissible(Sensor::inclinometer, s.time_us, is_finite(s.roll) && is_finite(s.pitch))) return;
     mark_used(Sensor::inclinometer, s.time_us);
     if (stuck(Sensor::inclinometer, Vec3(s.roll, s.pitch, Scalar(0)))) return;
-    if (mode_ == EstimatorMode::waiting_for_attitude) return alignment_.inclinometers(s.roll, s.pitch), try_align(Sensor::inclinometer);
+    if (mode_ == EstimatorMode::waiting_for_attitude) {
+      alignment_.inclinometers(s.roll, s.pitch);
+      return try_align(Sensor::inclinometer);
+    }
     const Quat q_at = attitude_at(s.time_us, status(Sensor::inclinometer));
-    fuse_with_health(Sensor::inclinometer, attitude_, [&](auto& f) { return f.update_inclinometers_at(q_at, s.roll, s.pitch); });
+    fuse_with_health(Sensor::inclinometer, attitude_,
+                     [&](auto& f) { return f.update_inclinometers_at(q_at, s.roll, s.pitch); });
   }
 
   void fuse_compass(const CompassSample<Scalar>& s) {
     if (!admissible(Sensor::compass, s.time_us, is_finite(s.yaw))) return;
     mark_used(Sensor::compass, s.time_us);
     if (stuck(Sensor::compass, Vec3(s.yaw, Scalar(0), Scalar(0)))) return;
-    if (mode_ == EstimatorMode::waiting_for_attitude) return alignment_.compass(s.yaw), try_align(Sensor::compass);
+    if (mode_ == EstimatorMode::waiting_for_attitude) {
+      alignment_.compass(s.yaw);
+      return try_align(Sensor::compass);
+    }
     const Quat q_at = attitude_at(s.time_us, status(Sensor::compass));
     fuse_with_health(Sensor::compass, attitude_, [&](auto& f) { return f.update_compass_at(q_at, s.yaw); });
   }
@@ -203,16 +222,13 @@ class Estimator {
   /// gate, state untouched: Status::isolated), then lets the health machine judge. True when fused.
   template <typename Filter, typename Update>
   bool fuse_with_health(Sensor k, Filter& filter, const Update& update) {
-    SensorStatus& st = status(k);
     const bool isolated = health_[index(k)].failed();
     const auto r = isolated ? [&] { Filter probe = filter; return update(probe); }() : update(filter);
-    if (r.status == Status::ok || r.status == Status::rejected_by_gate) st.last_nis = float(r.nis), st.nis_dof = std::uint8_t(r.innovation.size());
-    if (isolated && r.status == Status::ok) count(st, Status::isolated, st.isolated);
-    else count(st, r.status, r.status == Status::ok ? st.fused : r.status == Status::rejected_by_gate ? st.gated : st.invalid);
+    count_update(status(k), r, isolated);
     if (health_[index(k)].judge(r.status) == SensorHealthMachine::Event::failed) suspect_attitude();
     const bool fused = !isolated && r.status == Status::ok;
-    if (fused && k != Sensor::gps && monitor_.observe(k == Sensor::compass, Scalar(r.nis) / Scalar(r.innovation.size())))
-      reopen_attitude();
+    const Scalar nis_per_dof = Scalar(r.nis) / Scalar(r.innovation.size());
+    if (fused && k != Sensor::gps && monitor_.observe(k == Sensor::compass, nis_per_dof)) reopen_attitude();
     return fused;
   }
 
@@ -299,37 +315,24 @@ class Estimator {
 
   // ---- accounting and the published estimate
 
-  SensorStatus& status(Sensor k) { return estimate_sensors_[index(k)]; }
+  SensorStatus& status(Sensor k) { return sensors_[index(k)]; }
   void latch(std::uint32_t flag) { estimate_.flags_latched |= flag; }
-  static void count(SensorStatus& st, Status s, std::uint32_t& bucket) { st.last = s, ++bucket; }
 
   void publish(TimeUs now) {
-    Estimate<Scalar>& e = estimate_;
-    e.time_us = last_imu_us_, e.now_us = now, e.mode = mode_;
-    e.attitude = attitude_.quaternion(), e.euler = attitude_.euler(), e.rate = attitude_.rate();
-    e.gyro_bias = attitude_.bias(), e.attitude_variance = attitude_.covariance().diagonal();
-    e.position = translation_.position(), e.velocity = translation_.velocity();
-    e.translation_variance = translation_.covariance().diagonal();
-    e.dr_attitude = dr_.quaternion(), e.dr_position = dr_.position(), e.dr_velocity = dr_.velocity();
+    estimate_.time_us = last_imu_us_, estimate_.now_us = now, estimate_.mode = mode_;
+    publish_state(estimate_, attitude_, translation_, dr_);
     const TimeUs periods[] = {config_.imu_period_us, config_.attitude_sensor_period_us,
                               config_.attitude_sensor_period_us, config_.gps_period_us};
-    const std::uint32_t timeout_flags[] = {flag_imu_timeout, flag_inclinometer_timeout, flag_compass_timeout, flag_gps_timeout};
-    const std::uint32_t failed_flags[] = {0, flag_inclinometer_failed, flag_compass_failed, flag_gps_failed};
-    e.flags_now = 0;
+    estimate_.flags_now = 0;
     for (std::size_t i = 0; i < sensor_count; ++i) {
-      SensorStatus& st = estimate_sensors_[i];
-      const SensorHealthMachine& h = health_[i];
+      SensorStatus& st = sensors_[i];
       st.received = inputs_.received(Sensor(i)), st.dropped = inputs_.dropped(Sensor(i));
-      st.failed = h.failed(), st.is_stuck = h.is_stuck(), st.failures = h.failures(), st.recoveries = h.recoveries();
-      st.timed_out = i == 0 ? timed_out(have_imu_, last_imu_us_, now, TimeUs(config_.timeout_periods) * periods[i])
-                            : timed_out(have_last_[i], st.last_time_us, now, TimeUs(config_.timeout_periods) * periods[i]);
-      if (st.timed_out) e.flags_now |= timeout_flags[i];
-      if (st.failed || st.is_stuck) e.flags_now |= failed_flags[i];
-      if (st.dropped) latch(flag_samples_dropped);
-      if (st.invalid) latch(flag_bad_input);
+      const bool have = i == 0 ? have_imu_ : have_last_[i];
+      publish_sensor(i, st, health_[i], have, i == 0 ? last_imu_us_ : st.last_time_us, now,
+                     TimeUs(config_.timeout_periods) * periods[i], estimate_.flags_now, estimate_.flags_latched);
     }
-    e.imu = estimate_sensors_[0], e.inclinometer = estimate_sensors_[1], e.compass = estimate_sensors_[2];
-    e.gps = estimate_sensors_[3];
+    estimate_.imu = sensors_[0], estimate_.inclinometer = sensors_[1], estimate_.compass = sensors_[2];
+    estimate_.gps = sensors_[3];
   }
 
   Config config_;
@@ -342,9 +345,9 @@ class Estimator {
   DivergenceMonitor<Scalar> monitor_;
   Alignment<Scalar> alignment_;
   VelocityCarry<Scalar> carry_;
-  SensorStatus estimate_sensors_[sensor_count];
+  SensorStatus sensors_[sensor_count];
   bool have_last_[sensor_count] = {};
-  Vec3 last_value_[sensor_count] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // for the stuck detector
+  Vec3 last_value_[sensor_count] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // the stuck detector's
   ImuSample<Scalar> last_imu_;
   Scalar last_dt_ = Scalar(0);
   TimeUs last_imu_us_ = 0, last_gps_fused_us_ = 0;

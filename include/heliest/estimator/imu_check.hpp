@@ -23,6 +23,10 @@ Status check_imu(const ImuSample<Scalar>& s, Scalar dt, Scalar gyro_range_per_ax
   return Status::ok;
 }
 
+/// Times the Estimator accepts: |t| < 2^62 us (146,000 years), so that the difference of any two
+/// fits in a TimeUs. A hostile or corrupted time tag beyond is refused with Status::bad_time.
+constexpr bool time_in_range(TimeUs t) { return t > -(TimeUs(1) << 62) && t < (TimeUs(1) << 62); }
+
 enum class ImuInterval : std::uint8_t { on_time, lost_frames, too_long };
 
 /// The interval from the previous accepted sample (at previous_us) to this one (at t_us, covering

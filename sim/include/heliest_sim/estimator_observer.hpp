@@ -20,7 +20,7 @@ namespace heliest_sim {
 heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s);
 
 // Simulator seconds to the estimator's integer microseconds.
-std::uint64_t to_microseconds(double t);
+heliest::TimeUs to_microseconds(double t);
 
 // JPL quaternion (navigation to body, q4 scalar) of a simulator attitude.
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb);

@@ -1,0 +1,285 @@
+// The Estimator's parts, each driven sample by sample without a flight: input queues, IMU check,
+// step history, sensor health machine, timeouts, alignment and the re-initialisation carry,
+// integrity guard. Oracles are hand-derived values and closed-form kinematics.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "heliest/estimator/alignment.hpp"
+#include "heliest/estimator/imu_check.hpp"
+#include "heliest/estimator/input_queues.hpp"
+#include "heliest/estimator/integrity_guard.hpp"
+#include "heliest/estimator/sensor_health.hpp"
+#include "heliest/estimator/step_history.hpp"
+#include "support.hpp"
+
+namespace heliest::test {
+namespace {
+
+// ---- input queues ------------------------------------------------------------------------------
+
+TEST(InputQueues, CountsEveryPushAndEveryRefusal) {
+  InputQueues<double, 4, 2> q;
+  int stored = 0;
+  for (int k = 1; k <= 7; ++k) stored += q.push(ImuSample<double>{TimeUs(k * 10000)});
+  for (int k = 1; k <= 3; ++k) stored += q.push(CompassSample<double>{TimeUs(k * 100000), 0.1 * k});
+  EXPECT_EQ(stored, 4 + 2);
+  EXPECT_EQ(q.received(Sensor::imu), 7u);
+  EXPECT_EQ(q.dropped(Sensor::imu), 3u);
+  EXPECT_EQ(q.received(Sensor::compass), 3u);
+  EXPECT_EQ(q.dropped(Sensor::compass), 1u);
+  EXPECT_EQ(q.received(Sensor::gps), 0u);
+  // The stored ones come out first in, first out.
+  ImuSample<double> s;
+  for (int k = 1; k <= 4; ++k) {
+    ASSERT_TRUE(q.imu().pop(s));
+    EXPECT_EQ(s.time_us, TimeUs(k * 10000));
+  }
+  EXPECT_FALSE(q.imu().pop(s));
+}
+
+TEST(InputQueues, NextDueIsTheEarliestReachedWithTiesInSensorOrder) {
+  InputQueues<double, 4, 4> q;
+  EXPECT_EQ(q.next_due(1000000, true), Sensor::none);
+  q.push(GpsSample<double>{300});
+  q.push(CompassSample<double>{300, 0.0});
+  q.push(InclinometerSample<double>{500, 0.0, 0.0});
+  EXPECT_EQ(q.next_due(299, false), Sensor::none);  // nothing reached yet
+  EXPECT_EQ(q.next_due(299, true), Sensor::compass);  // aligning: everything is due; tie: compass before GPS
+  EXPECT_EQ(q.next_due(300, false), Sensor::compass);
+  q.compass().pop();
+  EXPECT_EQ(q.next_due(300, false), Sensor::gps);
+  q.gps().pop();
+  EXPECT_EQ(q.next_due(400, false), Sensor::none);
+  EXPECT_EQ(q.next_due(500, false), Sensor::inclinometer);
+  q.push(CompassSample<double>{500, 0.0});
+  EXPECT_EQ(q.next_due(500, false), Sensor::inclinometer);  // tie: inclinometers first
+}
+
+// ---- IMU check -----------------------------------------------------------------------------------
+
+TEST(ImuCheck, AnAxisAtItsRangeIsSaturatedJustBelowIsNot) {
+  const double range = 100.0 * deg, acc = 10 * g0, dt = 0.01;
+  ImuSample<double> s;
+  s.delta_theta = Vector3<double>(0, -range * dt, 0);  // at the range: saturated
+  EXPECT_EQ(check_imu(s, dt, range, acc), Status::rate_out_of_range);
+  s.delta_theta.y() = -std::nextafter(range * dt, 0.0);
+  EXPECT_EQ(check_imu(s, dt, range, acc), Status::ok);
+  s.delta_velocity.z() = acc * dt;
+  EXPECT_EQ(check_imu(s, dt, range, acc), Status::specific_force_out_of_range);
+  // Rates (rad/s, m/s^2) are compared with the ranges themselves, not times dt.
+  ImuSample<double> r;
+  r.rates = true;
+  r.delta_theta.x() = 0.9 * range;
+  EXPECT_EQ(check_imu(r, dt, range, acc), Status::ok);
+  r.dt = std::nan("");
+  EXPECT_EQ(check_imu(r, dt, range, acc), Status::non_finite_input);
+}
+
+TEST(ImuCheck, IntervalsOnTimeLostFramesAndTooLong) {
+  double missing = 0;
+  EXPECT_EQ(classify_interval<double>(0, 10000, 0.01, 200000, missing), ImuInterval::on_time);
+  EXPECT_NEAR(missing, 0.0, 1e-15);
+  EXPECT_EQ(classify_interval<double>(0, 14000, 0.01, 200000, missing), ImuInterval::on_time);  // 4 ms: under half a step
+  EXPECT_EQ(classify_interval<double>(0, 16000, 0.01, 200000, missing), ImuInterval::lost_frames);
+  EXPECT_NEAR(missing, 0.006, 1e-15);
+  EXPECT_EQ(classify_interval<double>(0, 200000, 0.01, 200000, missing), ImuInterval::lost_frames);  // at the limit
+  EXPECT_EQ(classify_interval<double>(0, 200001, 0.01, 200000, missing), ImuInterval::too_long);
+  EXPECT_TRUE(time_in_range((TimeUs(1) << 62) - 1));
+  EXPECT_FALSE(time_in_range(TimeUs(1) << 62));
+  EXPECT_FALSE(time_in_range(-(TimeUs(1) << 62)));
+}
+
+// ---- step history --------------------------------------------------------------------------------
+
+// Constant-acceleration motion, recorded every 10 ms: the oracle is the closed form.
+struct Kinematics {
+  Eigen::Vector3d r0{1, 2, 3}, u0{4, -5, 0.5}, a{0.3, 0.2, -0.1};
+  Eigen::Vector3d r(double t) const { return r0 + u0 * t + a * (t * t / 2); }
+  Eigen::Vector3d u(double t) const { return u0 + a * t; }
+};
+
+template <std::size_t N>
+void record(StepHistory<double, N>& h, const Kinematics& k, int first, int last) {
+  for (int i = first; i <= last; ++i) {
+    const double t = i * 0.01;
+    h.record({TimeUs(i) * 10000, 0.01, Quaternion<double>(), k.r(t), k.u(t), k.a, true});
+  }
+}
+
+TEST(StepHistory, FindsTheStepThatContainsATime) {
+  StepHistory<double, 4> h;
+  EXPECT_EQ(h.at_or_after(0), -1);
+  record(h, Kinematics(), 1, 4);  // steps at 10, 20, 30, 40 ms
+  EXPECT_EQ(h.at_or_after(40000), 0);
+  EXPECT_EQ(h.at_or_after(35000), 0);
+  EXPECT_EQ(h.at_or_after(30000), 1);
+  EXPECT_EQ(h.at_or_after(15000), 2);
+  EXPECT_EQ(h.at_or_after(10000), 3);  // the oldest step, exactly at its time
+  EXPECT_EQ(h.at_or_after(9999), -1);  // inside a step no longer recorded
+  EXPECT_EQ(h.at_or_after(40001), -1); // not reached yet
+  record(h, Kinematics(), 5, 5);       // 10 ms falls out
+  EXPECT_EQ(h.size(), 4u);
+  EXPECT_EQ(h.at_or_after(10000), -1);
+  EXPECT_EQ(h.at_or_after(20000), 3);
+}
+
+TEST(StepHistory, NominalPositionAndTimeAtALateFixAreExactForConstantAcceleration) {
+  const Kinematics k;
+  StepHistory<double, 32> h;
+  record(h, k, 1, 30);
+  const TimeUs fix = 123456;  // inside the step ending at 130 ms
+  const long j = h.at_or_after(fix);
+  ASSERT_EQ(j, 30 - 13);
+  EXPECT_NEAR(h.time_since(j, fix), 0.3 - 0.123456, 1e-15);
+  EXPECT_LT((h.position_at(j, fix) - k.r(0.123456)).norm(), 1e-13);
+  Eigen::Vector3d a;
+  double span = 0;
+  ASSERT_TRUE(h.mean_acceleration(a, span));
+  EXPECT_NEAR(span, 0.29, 1e-15);
+  EXPECT_LT((a - k.a).norm(), 1e-12);
+}
+
+TEST(StepHistory, ALateCorrectionIsCarriedAlongTheErrorDynamics) {
+  // A correction (dr_fix, du) at the fix is, s seconds later, (dr_fix + du s, du): the error
+  // dynamics of position and velocity. carry_correction() is given the newest step's (dr, du).
+  StepHistory<double, 32> h;
+  record(h, Kinematics(), 1, 30);
+  const TimeUs fix = 205000;
+  const long j = h.at_or_after(fix);
+  const double tau = h.time_since(j, fix);
+  const Eigen::Vector3d dr_fix(0.5, -0.2, 0.1), du(0.05, 0.02, -0.01);
+  const Eigen::Vector3d dr_newest = dr_fix + du * tau;
+  StepHistory<double, 32> before = h;
+  h.carry_correction(j, tau, dr_newest, du);
+  for (long i = 0; i < long(h.size()); ++i) {
+    const auto& a = h.back(std::size_t(i));
+    const auto& b = before.back(std::size_t(i));
+    const double s = seconds(a.time_us - fix);
+    if (i <= j) {
+      EXPECT_LT((a.r - b.r - (dr_fix + du * s)).norm(), 1e-14) << i;
+      EXPECT_LT((a.u - b.u - du).norm(), 1e-15) << i;
+    } else {  // before the fix: untouched
+      EXPECT_EQ(a.r, b.r);
+      EXPECT_EQ(a.u, b.u);
+    }
+  }
+}
+
+// ---- sensor health --------------------------------------------------------------------------------
+
+TEST(SensorHealthMachine, FailsAfterAGatedRunAndRecoversAfterAConsistentRun) {
+  SensorHealthMachine m(SensorHealthConfig{3, 2, 0});
+  using E = SensorHealthMachine::Event;
+  // Two gated, one consistent: the run restarts.
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::ok), E::none);
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::non_finite_input), E::none);  // not a gate outcome: the run goes on
+  EXPECT_FALSE(m.failed());
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::failed);
+  EXPECT_TRUE(m.failed());
+  EXPECT_EQ(m.failures(), 1u);
+  // Failed: gated samples keep it failed, one consistent is not enough, two in a row restore it.
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::ok), E::none);
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::ok), E::none);
+  EXPECT_TRUE(m.failed());
+  EXPECT_EQ(m.judge(Status::ok), E::recovered);
+  EXPECT_FALSE(m.failed());
+  EXPECT_EQ(m.recoveries(), 1u);
+  // And it takes a whole new run to fail again.
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::none);
+  EXPECT_EQ(m.judge(Status::rejected_by_gate), E::failed);
+  EXPECT_EQ(m.failures(), 2u);
+}
+
+TEST(SensorHealthMachine, NeverFailsWithoutALimit) {
+  SensorHealthMachine m(SensorHealthConfig{0, 2, 0});
+  for (int i = 0; i < 1000; ++i) EXPECT_EQ(m.judge(Status::rejected_by_gate), SensorHealthMachine::Event::none);
+  EXPECT_FALSE(m.failed());
+}
+
+TEST(SensorHealthMachine, StuckAfterRepeatsUntilTheValueChanges) {
+  SensorHealthMachine m(SensorHealthConfig{5, 3, 3});
+  EXPECT_FALSE(m.stuck(false));
+  EXPECT_FALSE(m.stuck(true));
+  EXPECT_FALSE(m.stuck(true));
+  EXPECT_TRUE(m.stuck(true));  // the third repeat
+  EXPECT_TRUE(m.is_stuck());
+  EXPECT_TRUE(m.stuck(true));
+  EXPECT_EQ(m.failures(), 1u);  // counted once per stuck episode
+  EXPECT_FALSE(m.stuck(false));
+  EXPECT_FALSE(m.is_stuck());
+  EXPECT_EQ(m.recoveries(), 1u);
+  SensorHealthMachine off(SensorHealthConfig{5, 3, 0});
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(off.stuck(true));
+}
+
+TEST(Timeouts, JudgedAgainstNow) {
+  EXPECT_TRUE(timed_out(false, 0, 0, 50000));        // never a sample
+  EXPECT_FALSE(timed_out(true, 100000, 150000, 50000));  // exactly the limit
+  EXPECT_TRUE(timed_out(true, 100000, 150001, 50000));
+  EXPECT_FALSE(timed_out(true, 100000, 90000, 50000));   // now behind the sample (clock skew)
+}
+
+// ---- alignment and the re-initialisation carry ----------------------------------------------------------
+
+TEST(Alignment, NeedsBothSensorsAndStartsAtTheirAngles) {
+  Alignment<double> a;
+  a.compass(-2.5);
+  EXPECT_FALSE(a.ready());
+  a.inclinometers(0.2, -0.1);
+  ASSERT_TRUE(a.ready());
+  const Euler<double> e = euler_from_quaternion(a.attitude());  // round trip
+  EXPECT_NEAR(e.phi, 0.2, 1e-14);
+  EXPECT_NEAR(e.theta, -0.1, 1e-14);
+  EXPECT_NEAR(e.psi, -2.5, 1e-14);
+  a.reset();
+  EXPECT_FALSE(a.ready());
+}
+
+TEST(VelocityCarry, StartVelocityAndVarianceGrowWithTheTimeCarried) {
+  VelocityCarry<double> c;
+  Vector6<double> d = Vector6<double>::Constant(0.01);
+  EXPECT_EQ(c.release(5000000, d), Vector3<double>::Zero());  // nothing carried
+  EXPECT_EQ(d, Vector6<double>::Constant(0.01));
+  const Vector3<double> u(10, -2, 0.5), a(0.2, 0.1, 0);
+  const double q = 0.05, T = 0.32;
+  c.capture(1000000, u, true, a, T, q);
+  ASSERT_TRUE(c.active());
+  const Vector3<double> u0 = c.release(1750000, d);  // 0.75 s later
+  EXPECT_LT((u0 - (u + a * 0.75)).norm(), 1e-14);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(d(i), 0.01, 0);
+  for (int i = 3; i < 6; ++i) EXPECT_NEAR(d(i), 0.01 + q * q * 0.75 + q * q / T * 0.75 * 0.75, 1e-15);
+  EXPECT_FALSE(c.active());
+}
+
+// ---- integrity guard --------------------------------------------------------------------------------
+
+TEST(IntegrityGuard, RepairsAnOverflowedCovarianceAndLeavesAHealthyFilterAlone) {
+  AttitudeFilterConfig<double> cfg;
+  AttitudeFilter<double> healthy(cfg);
+  ASSERT_EQ(healthy.initialise(Quaternion<double>()), Status::ok);
+  ASSERT_EQ(healthy.propagate(Vector3<double>(0.1, 0, 0), 0.01), Status::ok);
+  EXPECT_EQ(guard_integrity(healthy), Integrity::fine);
+  cfg.sigma_r = 1e200;  // absurd but finite: Q overflows
+  AttitudeFilter<double> f(cfg);
+  ASSERT_EQ(f.initialise(Quaternion<double>()), Status::ok);
+  ASSERT_EQ(f.propagate(Vector3<double>(0.1, 0, 0), 0.01), Status::ok);
+  ASSERT_FALSE(covariance_ok(f.covariance()));
+  const Quaternion<double> q = f.quaternion();
+  EXPECT_EQ(guard_integrity(f), Integrity::repaired);
+  EXPECT_TRUE(covariance_ok(f.covariance()));
+  EXPECT_EQ(f.quaternion().coeffs(), q.coeffs());
+  TranslationFilter<double> t;
+  EXPECT_EQ(guard_integrity(t), Integrity::fine);  // not initialised: nothing to check
+}
+
+}  // namespace
+}  // namespace heliest::test
