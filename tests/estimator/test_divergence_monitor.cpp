@@ -1,6 +1,6 @@
 // The attitude divergence monitor (divergence_monitor.hpp): its average against the closed form of
-// an exponential average, and its false-alarm rate on consistent input, measured, against the
-// Gamma approximation the documentation quotes; and on an hour's consistent flight, no re-opening.
+// a moving mean, and its false-alarm rate on consistent input, measured, against the exact
+// chi-square tail the documentation quotes; and on an hour's consistent flight, no re-opening.
 
 #include <gtest/gtest.h>
 
@@ -16,57 +16,54 @@
 namespace heliest::test {
 namespace {
 
-TEST(DivergenceMonitor, IsAnExponentialAverageWithWeightOneOverTheWindow) {
-  // Constant input x from the start value 1: m_n = x + (1 - x)(1 - 1/w)^n, so the alarm (m > 3)
-  // comes first at n = ceil(log((x - 3)/(x - 1)) / log(1 - 1/w)) (hand-derived; x = 5, w = 20: 14).
-  DivergenceMonitor<double> m(3.0, 20);
-  const double x = 5.0, w = 20.0;
-  const int expected = int(std::ceil(std::log((x - 3) / (x - 1)) / std::log(1 - 1 / w)));
-  ASSERT_EQ(expected, 14);
-  int n = 0;
-  while (!m.observe(1, x)) ++n;
-  EXPECT_EQ(n + 1, expected);
-  EXPECT_NEAR(m.average(1), x + (1 - x) * std::pow(1 - 1 / w, expected), 1e-12);
+TEST(DivergenceMonitor, IsTheMeanOfTheLastWindowSamples) {
+  // From the start (a window full of 1), constant input x: after n < w samples the mean is
+  // (n x + (w - n)) / w, so the alarm (mean > 3) comes first at n = floor(2 w / (x - 1)) + 1
+  // (hand-derived; x = 5, w = 40: 21).
+  DivergenceMonitor<double> m(3.0, 40);
+  int n = 1;
+  while (!m.observe(1, 5.0)) ++n;
+  EXPECT_EQ(n, 21);
+  EXPECT_NEAR(m.average(1), (21 * 5.0 + 19) / 40, 1e-12);
   EXPECT_EQ(m.average(0), 1.0);  // the other channel is independent
+  for (int i = 0; i < 40; ++i) m.observe(1, 0.5);  // a whole window later only the new values count
+  EXPECT_NEAR(m.average(1), 0.5, 1e-15);
   m.reset();
   EXPECT_EQ(m.average(1), 1.0);
-  DivergenceMonitor<double> off(0.0, 20);
+  DivergenceMonitor<double> off(0.0, 40);
   for (int i = 0; i < 100; ++i) EXPECT_FALSE(off.observe(0, 100.0));
 }
 
-// The stationary law of the average of chi-square(dof)/dof samples, approximated by the Gamma with
-// its mean (1) and variance ((2/dof) a / (2 - a)): shape k = dof (2 - a) / (2 a), tail at x
-// P(chi2_{2k} > 2 k x).
-double gamma_tail(double x, int dof, double window) {
-  const double a = 1 / window, k = dof * (2 - a) / (2 * a);
-  return 1 - chi_square_cdf(2 * k * x, 2 * k);
-}
-
-TEST(DivergenceMonitor, FalseAlarmRateOnConsistentInputMatchesTheGammaApproximation) {
-  // 1-dof (compass) NIS samples: squares of standard normals. The rate above 2 is measurable and
-  // checks the approximation (it agrees within 30 %); above the limit 3 it is about 1e-9: none
-  // expected in the 2e7 samples (at 1e-9 the probability of seeing 3 or more is 1e-6).
+TEST(DivergenceMonitor, FalseAlarmRateOnConsistentInputIsTheChiSquareTail) {
+  // Consistent NIS per dof of 1 dof (compass): squares of standard normals. The mean of 40 is
+  // chi2_40 / 40 exactly, so P(mean > L) = P(chi2_40 > 40 L). Measured at L = 2 (3600 samples
+  // expected) against that tail, within 10 %. Overlapping windows make the samples above a level
+  // come in clumps (one excursion lasts several samples), so at L = 2.5 (10 expected, in two or
+  // three excursions) only an upper bound, 4 times the tail, is checked; at the limit 3 the tail
+  // is 6.4e-10, so none is expected in 2e7 samples.
   Rng rng(20261215);
   const long n = 20000000;
-  DivergenceMonitor<double> m(1e300, 20);  // never alarms: the average is read
-  long above2 = 0, above3 = 0;
-  for (long i = 0; i < 1000; ++i) m.observe(1, std::pow(rng.normal(), 2));  // to the stationary law
+  DivergenceMonitor<double> m(1e300, 40);  // never alarms: the average is read
+  for (int i = 0; i < 40; ++i) m.observe(1, std::pow(rng.normal(), 2));  // a window of real samples
+  long above2 = 0, above25 = 0, above3 = 0;
   for (long i = 0; i < n; ++i) {
     m.observe(1, std::pow(rng.normal(), 2));
-    above2 += m.average(1) > 2;
-    above3 += m.average(1) > 3;
+    const double a = m.average(1);
+    above2 += a > 2, above25 += a > 2.5, above3 += a > 3;
   }
-  const double p2 = gamma_tail(2, 1, 20), p3 = gamma_tail(3, 1, 20);
-  std::printf("NIS monitor, 1 dof, %ld consistent samples: above 2: %.3g (Gamma %.3g); above 3: %ld (Gamma %.3g per sample)\n",
-              n, double(above2) / n, p2, above3, p3);
-  EXPECT_NEAR(p3, 1e-9, 0.5e-9);  // the documented figure
-  EXPECT_NEAR(double(above2) / n, p2, 0.3 * p2);
+  const double p2 = 1 - chi_square_cdf(80, 40), p25 = 1 - chi_square_cdf(100, 40), p3 = 1 - chi_square_cdf(120, 40);
+  std::printf("NIS monitor, 1 dof, window 40, %ld consistent samples: above 2: %.3g (chi-square %.3g), above 2.5: %.3g "
+              "(%.3g), above 3: %ld (%.2g per sample)\n",
+              n, double(above2) / n, p2, double(above25) / n, p25, above3, p3);
+  EXPECT_NEAR(p3, 6.4e-10, 0.1e-10);  // the documented figure
+  EXPECT_NEAR(double(above2) / n, p2, 0.1 * p2);
+  EXPECT_LT(double(above25) / n, 4 * p25);
   EXPECT_LE(above3, 2);
 }
 
 TEST(DivergenceMonitor, AnHourOfConsistentFlightReopensNothing) {
   // 36 000 compass and inclinometer samples on the analytic turn with the paper's noise figures:
-  // at 1e-9 per sample a re-opening would be a 4e-5 event.
+  // at 6.4e-10 per compass sample a re-opening would be a 2e-5 event.
   SensorFeed feed(77, Eigen::Vector3d(2e-4, -1e-4, 3e-4));
   EstimatorConfig<double> cfg;
   cfg.translation.gravity = kGravity;

@@ -49,7 +49,14 @@ class Estimator {
       : config_(config), attitude_(config.attitude), translation_(config.translation), dr_(config.translation),
         health_{SensorHealthMachine(), SensorHealthMachine(config.inclinometer_health),
                 SensorHealthMachine(config.compass_health), SensorHealthMachine(config.gps_health)},
-        monitor_(config.attitude_nis_limit, config.attitude_nis_window) {}
+        monitor_(config.attitude_nis_limit, config.attitude_nis_window) {
+    config_status_ = validate(config);
+    if (config_status_ == Status::ok) config_status_ = attitude_.config_status();
+    if (config_status_ == Status::ok) config_status_ = translation_.config_status();
+  }
+
+  /// Status::ok, or why the config is unusable (then initialise() refuses and nothing aligns).
+  Status config_status() const { return config_status_; }
 
   /// Producer side (one producer per sensor, any thread): false when the sensor's ring is full.
   template <typename Sample>
@@ -71,6 +78,7 @@ class Estimator {
 
   /// Skips the alignment: starts both filters and dead reckoning at a known state.
   Status initialise(const Quat& q0, const Vec3& r0, const Vec3& u0 = Vec3::Zero()) {
+    if (config_status_ != Status::ok) return config_status_;
     if (const Status st = attitude_.initialise(q0); st != Status::ok) return st;
     if (const Status st = translation_.initialise(r0, u0); st != Status::ok) return st;
     dr_.initialise(q0, r0, u0);
@@ -271,7 +279,8 @@ class Estimator {
 
   void try_align(Sensor k) {
     count(status(k), Status::ok, status(k).fused);
-    if (!alignment_.ready() || attitude_.initialise(alignment_.attitude()) != Status::ok) return;
+    if (!alignment_.ready() || config_status_ != Status::ok || attitude_.initialise(alignment_.attitude()) != Status::ok)
+      return;
     dr_.initialise_attitude(alignment_.attitude());
     mode_ = EstimatorMode::waiting_for_position;
   }
@@ -336,6 +345,7 @@ class Estimator {
   }
 
   Config config_;
+  Status config_status_ = Status::ok;
   AttitudeFilter<Scalar> attitude_;
   TranslationFilter<Scalar> translation_;
   DeadReckoning<Scalar> dr_;

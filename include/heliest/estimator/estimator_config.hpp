@@ -2,9 +2,11 @@
 // Settings of the Estimator loop, in one plain struct; the two filters keep their own structs.
 
 #include <cstdint>
+#include <limits>
 
 #include "heliest/attitude/attitude_filter_config.hpp"
 #include "heliest/common/constants.hpp"
+#include "heliest/common/status.hpp"
 #include "heliest/common/time.hpp"
 #include "heliest/translation/translation_filter_config.hpp"
 
@@ -50,17 +52,30 @@ struct EstimatorConfig {
   /// limit: a sanity bound on the norm of the rate, far above these.)
   Scalar gyro_range_per_axis = Scalar(100.0 * deg);       ///< rad/s
   Scalar accelerometer_range_per_axis = Scalar(10.0 * g0); ///< m/s^2
-  /// Attitude divergence monitor (divergence_monitor.hpp): per attitude sensor, an exponential
-  /// average of its fused samples' NIS per degree of freedom (1 when consistent), each sample
-  /// weighted 1/attitude_nis_window (20: about 2 x 20 - 1 = 39 effective samples). Above
-  /// attitude_nis_limit the attitude covariance is re-opened (0: off). For a consistent filter the
-  /// average is about Gamma-distributed with mean 1 and shape 19.5 x dof: above 3 with probability
-  /// about 1e-9 per fused compass sample (1 dof) and 2e-17 per inclinometer sample (2 dof).
+  /// Attitude divergence monitor (divergence_monitor.hpp): per attitude sensor, the moving average
+  /// over its last attitude_nis_window (1..64) fused samples of NIS per degree of freedom (1 when
+  /// consistent). Above attitude_nis_limit the attitude covariance is re-opened (0: off). For a
+  /// consistent filter the average is chi-square(window dof) / (window dof): with 40 and 3, above
+  /// the limit with probability 6.4e-10 per compass sample (1 dof), 6.8e-18 per inclinometer sample.
   Scalar attitude_nis_limit = Scalar(3);
-  std::uint16_t attitude_nis_window = 20;
+  std::uint16_t attitude_nis_window = 40;
   /// After every step check the quaternion's norm and both P (symmetric, positive diagonal,
   /// Cholesky of the 6x6) and repair what fails (integrity.hpp).
   bool check_integrity = true;
 };
+
+/// Status::ok, or Status::bad_noise when a period, latency, gap, range or the monitor's settings
+/// are out of their domain (the filters validate their own settings).
+template <typename Scalar>
+constexpr Status validate(const EstimatorConfig<Scalar>& c) {
+  const auto pos = [](Scalar x) { return x > Scalar(0) && x < std::numeric_limits<Scalar>::infinity(); };
+  const bool ok = c.imu_period_us > 0 && c.attitude_sensor_period_us > 0 && c.gps_period_us > 0 &&
+                  c.max_latency_us >= 0 && c.max_imu_gap_us > 0 && c.timeout_periods > 0 &&
+                  pos(c.gyro_range_per_axis) && pos(c.accelerometer_range_per_axis) &&
+                  c.attitude_nis_limit == c.attitude_nis_limit &&  // not NaN
+                  c.attitude_nis_window <= 64 && c.inclinometer_health.recover_after > 0 &&
+                  c.compass_health.recover_after > 0 && c.gps_health.recover_after > 0;
+  return ok ? Status::ok : Status::bad_noise;
+}
 
 }  // namespace heliest
