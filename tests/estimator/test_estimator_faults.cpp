@@ -183,8 +183,10 @@ TYPED_TEST(Faults, StuckInclinometerIsRejected) {
     };
     h.excused = [](double t) { return t >= 20 && t < 50; };
     double isolated_at = -1, back_at = -1, isolated_s = 0, isolated_after = 0;
+    int not_said_stuck = 0;  // steps while stuck at which the latest outcome is not Status::stuck
     h.after_step = [&](double t, const Estimator<S>& e) {
       const bool iso = e.estimate().flags_now & flag_inclinometer_failed;
+      if (detector && t > 20.45 && t < 40 - 1e-9 && e.estimate().inclinometer.last != Status::stuck) ++not_said_stuck;
       if (iso && isolated_at < 0) isolated_at = t;
       if (t >= 40 && !iso && back_at < 0) back_at = t;
       if (iso && t >= 20 && t < 40) isolated_s += 0.01;
@@ -205,6 +207,7 @@ TYPED_TEST(Faults, StuckInclinometerIsRejected) {
     EXPECT_GE(e.inclinometer.failures, 1u);
     if (detector) EXPECT_EQ(e.inclinometer.stuck, 200u - 4u);  // 200 repeats of the 19.9 s value; the first 4 pass
     else EXPECT_GT(e.inclinometer.gated, 5u);
+    EXPECT_EQ(not_said_stuck, 0);  // a stuck sample is Status::stuck, not rejected_by_gate
     EXPECT_EQ(e.compass.failures, 0u);
   }
 }

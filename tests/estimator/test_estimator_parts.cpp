@@ -1,12 +1,15 @@
 // The Estimator's parts, each driven sample by sample without a flight: input queues, IMU check,
-// step history, sensor health machine, timeouts, alignment and the re-initialisation carry,
-// integrity guard. Oracles are hand-derived values and closed-form kinematics.
+// step history, sensor health machine, timeouts, fault policy, alignment and the re-initialisation
+// carry, integrity guard. Oracles are hand-derived values and closed-form kinematics.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "heliest/estimator/accounting.hpp"
 #include "heliest/estimator/alignment.hpp"
+#include "heliest/estimator/estimator.hpp"
+#include "heliest/estimator/fault_policy.hpp"
 #include "heliest/estimator/imu_check.hpp"
 #include "heliest/estimator/input_queues.hpp"
 #include "heliest/estimator/integrity_guard.hpp"
@@ -228,6 +231,31 @@ TEST(Timeouts, JudgedAgainstNow) {
   EXPECT_FALSE(timed_out(true, 100000, 90000, 50000));   // now behind the sample (clock skew)
 }
 
+// ---- fault policy ------------------------------------------------------------------------------------
+
+TEST(FaultPolicy, SensorsFailingTogetherImplicateWhatTheyShare) {
+  // (inclinometers, compass, GPS) failed -> what is re-opened; hand-derived from the rule.
+  EXPECT_EQ(suspect(false, false, false), Suspect::none);
+  EXPECT_EQ(suspect(true, false, false), Suspect::none);  // alone: the sensor is at fault
+  EXPECT_EQ(suspect(false, true, false), Suspect::none);
+  EXPECT_EQ(suspect(false, false, true), Suspect::none);
+  EXPECT_EQ(suspect(true, true, false), Suspect::attitude);
+  EXPECT_EQ(suspect(true, false, true), Suspect::attitude_and_translation);
+  EXPECT_EQ(suspect(false, true, true), Suspect::attitude_and_translation);
+  EXPECT_EQ(suspect(true, true, true), Suspect::attitude_and_translation);
+}
+
+TEST(FaultPolicy, ReopenedTranslationCoversTheLastInnovation) {
+  const Vector6<double> d = Vector6<double>::Constant(0.01);
+  const Vector3<double> z(3, 0.05, -2);
+  Vector6<double> expected;
+  expected << 9, 0.01, 4, 9.0 / 16, 0.01, 4.0 / 16;  // 4 s since the last fused fix
+  EXPECT_LT((reopened_translation(d, z, 4.0) - expected).norm(), 1e-15);
+  expected << 9, 0.01, 4, 9, 0.01, 4;  // under a second: tau = 1 s
+  EXPECT_LT((reopened_translation(d, z, 0.2) - expected).norm(), 1e-15);
+  EXPECT_LT((reopened_translation(d, z, -1.0) - expected).norm(), 1e-15);  // a fix newer than the IMU
+}
+
 // ---- alignment and the re-initialisation carry ----------------------------------------------------------
 
 TEST(Alignment, NeedsBothSensorsAndStartsAtTheirAngles) {
@@ -279,6 +307,91 @@ TEST(IntegrityGuard, RepairsAnOverflowedCovarianceAndLeavesAHealthyFilterAlone) 
   EXPECT_EQ(f.quaternion().coeffs(), q.coeffs());
   TranslationFilter<double> t;
   EXPECT_EQ(guard_integrity(t), Integrity::fine);  // not initialised: nothing to check
+}
+
+
+// ---- accounting --------------------------------------------------------------------------------------
+
+TEST(Accounting, EveryOutcomeInItsBucketAndLastSaysWhich) {
+  SensorStatus st;
+  UpdateResult<double, 1> r;
+  r.nis = 2.5;
+  r.status = Status::ok;
+  count_update(st, r, false);
+  EXPECT_EQ(st.fused, 1u);
+  EXPECT_EQ(st.last, Status::ok);
+  count_update(st, r, true);  // passed the gate while isolated: tested, not fused
+  EXPECT_EQ(st.isolated, 1u);
+  EXPECT_EQ(st.last, Status::isolated);
+  r.status = Status::rejected_by_gate;
+  r.nis = 40;
+  count_update(st, r, true);
+  EXPECT_EQ(st.gated, 1u);
+  EXPECT_EQ(st.last, Status::rejected_by_gate);
+  EXPECT_EQ(st.last_nis, 40.0f);
+  EXPECT_EQ(st.nis_dof, 1);
+  r.status = Status::singular_innovation;
+  r.nis = 7;
+  count_update(st, r, false);
+  EXPECT_EQ(st.invalid, 1u);
+  EXPECT_EQ(st.last_nis, 40.0f);  // no gate test: the NIS shown stays the last tested one
+  EXPECT_EQ(st.fused + st.isolated + st.gated + st.invalid, 4u);
+}
+
+TEST(Accounting, FlagsOfASensorGoToTheirWords) {
+  SensorStatus st;
+  SensorHealthMachine h(SensorHealthConfig{1, 1, 0});
+  h.judge(Status::rejected_by_gate);  // failed
+  st.dropped = 1;
+  std::uint32_t now = 0, latched = 0;
+  publish_sensor(3, st, h, true, 1000000, 7000000, 5000000, now, latched);  // GPS, 6 s silent, limit 5 s
+  EXPECT_TRUE(st.timed_out && st.failed);
+  EXPECT_EQ(now, std::uint32_t(flag_gps_timeout | flag_gps_failed));
+  EXPECT_EQ(latched, std::uint32_t(flag_samples_dropped));
+  EXPECT_EQ(now & flags_latched_mask, 0u);
+  EXPECT_EQ(latched & flags_now_mask, 0u);
+  EXPECT_EQ(flags_now_mask & flags_latched_mask, 0u);
+}
+
+// ---- configs validated in every constructor; status codes that say what failed ---------------------------
+
+TEST(ConfigValidation, EveryConstructorReportsAnUnusableConfig) {
+  AttitudeFilterConfig<double> a;
+  EXPECT_EQ(AttitudeFilter<double>(a).config_status(), Status::ok);
+  a.sigma_r = -1;
+  AttitudeFilter<double> bad_attitude(a);
+  EXPECT_EQ(bad_attitude.config_status(), Status::bad_noise);
+  EXPECT_EQ(bad_attitude.initialise(Quaternion<double>()), Status::bad_noise);
+  EXPECT_FALSE(bad_attitude.initialised());
+  a = AttitudeFilterConfig<double>();
+  a.max_dt = a.min_dt / 2;
+  EXPECT_EQ(AttitudeFilter<double>(a).config_status(), Status::bad_noise);
+  TranslationFilterConfig<double> t;
+  t.sigma_gps = std::nan("");
+  EXPECT_EQ(TranslationFilter<double>(t).config_status(), Status::bad_noise);
+  EstimatorConfig<double> e;
+  EXPECT_EQ(Estimator<double>(e).config_status(), Status::ok);
+  e.imu_period_us = 0;
+  Estimator<double> bad(e);
+  EXPECT_EQ(bad.config_status(), Status::bad_noise);
+  EXPECT_EQ(bad.initialise(Quaternion<double>(), Vector3<double>::Zero()), Status::bad_noise);
+  e = EstimatorConfig<double>();
+  e.attitude.sigma_compass = 0;  // a filter's config, reported by the Estimator too
+  EXPECT_EQ(Estimator<double>(e).config_status(), Status::bad_noise);
+  e = EstimatorConfig<double>();
+  e.attitude_nis_window = 65;
+  EXPECT_EQ(Estimator<double>(e).config_status(), Status::bad_noise);
+}
+
+TEST(StatusCodes, AnIndefiniteInitialCovarianceIsBadCovarianceNotSingularInnovation) {
+  Matrix6<double> P = Matrix6<double>::Identity();
+  P(2, 2) = -1e-4;
+  AttitudeFilter<double> a;
+  EXPECT_EQ(a.initialise(Quaternion<double>(), Vector3<double>::Zero(), P), Status::bad_covariance);
+  TranslationFilter<double> t;
+  EXPECT_EQ(t.initialise(Vector3<double>::Zero(), Vector3<double>::Zero(), P), Status::bad_covariance);
+  EXPECT_STREQ(to_string(Status::bad_covariance), "covariance not symmetric positive definite");
+  EXPECT_STREQ(to_string(Status::isolated), "sensor isolated: tested, not fused");
 }
 
 }  // namespace

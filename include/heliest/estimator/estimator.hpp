@@ -1,22 +1,19 @@
 #pragma once
 // heliest::Estimator: the paper's two filters composed into a fixed-rate loop (sections 4-5).
+// Attitude first: gyro increments propagate the indirect attitude filter, inclinometers and compass
+// update it. The translational error-state filter integrates the accelerometers rotated by that
+// attitude, and GPS fixes update it. Dead reckoning runs beside them.
 //
-// Attitude first: gyro increments (or rates) propagate the indirect attitude filter, inclinometers
-// and compass update it. The translational error-state filter then integrates the accelerometers
-// rotated by that attitude estimate, and GPS fixes update it. Dead reckoning runs beside them.
+// This file only orders the parts (docs/estimator.md, "The parts"): input_queues.hpp, imu_check.hpp,
+// step_history.hpp, sensor_health.hpp, fault_policy.hpp, divergence_monitor.hpp, alignment.hpp,
+// integrity_guard.hpp, accounting.hpp.
 //
-// The parts, one header each (docs/estimator.md): input_queues.hpp (rings and their accounting),
-// imu_check.hpp (IMU validation, gaps), step_history.hpp (past steps for late samples),
-// sensor_health.hpp (gated runs, isolation, stuck, recovery, timeouts), divergence_monitor.hpp,
-// alignment.hpp (alignment and the re-initialisation carry), integrity_guard.hpp, accounting.hpp
-// (the per-sensor counts and the published Estimate). This file only orders them.
-//
-// The clock. step(now) is called by the loop's timer; `now` is the present on the clock of the
-// samples' time tags (the sensor unit's). A host that stamps nothing itself maps its monotonic
-// clock onto that one: now = the latest time tag received + the host time elapsed since it was
-// received; without any clock, the latest time tag seen is the best it has (and a silent IMU is
-// then never reported). Every timeout, the IMU's included, is judged against now; fusion and
-// staleness are judged against the IMU's time (a sample is fused once the IMU has reached it).
+// The clock: step(now) is called by the loop's timer with the present on the time tags' clock (the
+// sensor unit's). Every timeout, the IMU's included, is judged against now; fusion and staleness
+// against the IMU's time (a sample is fused once the IMU has reached it). A host that does not run
+// on the sensors' clock maps its own onto it: now = the latest time tag received + the host time
+// elapsed since it was received. With no clock at all, the latest time tag seen is the best there
+// is, and a silent IMU then goes unreported.
 //
 // No heap after construction, no exceptions, no locks or blocking in step() or push().
 
@@ -29,6 +26,7 @@
 #include "heliest/estimator/divergence_monitor.hpp"
 #include "heliest/estimator/estimate.hpp"
 #include "heliest/estimator/estimator_config.hpp"
+#include "heliest/estimator/fault_policy.hpp"
 #include "heliest/estimator/imu_check.hpp"
 #include "heliest/estimator/input_queues.hpp"
 #include "heliest/estimator/integrity_guard.hpp"
@@ -106,8 +104,8 @@ class Estimator {
     if (valid == Status::non_finite_input) return count(st, valid, st.invalid);
     if (valid != Status::ok) return latch(flag_imu_saturated), count(st, valid, st.saturated);  // lost: bridged
     Scalar missing = Scalar(0);
-    const ImuInterval gap =
-        have_imu_ ? classify_interval(last_imu_us_, s.time_us, dt, config_.max_imu_gap_us, missing) : ImuInterval::on_time;
+    const ImuInterval gap = have_imu_ ? classify_interval(last_imu_us_, s.time_us, dt, config_.max_imu_gap_us, missing)
+                                      : ImuInterval::on_time;
     if (gap == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
     if (mode_ == EstimatorMode::waiting_for_attitude) {
       accept_imu(s, dt);
@@ -150,9 +148,21 @@ class Estimator {
   // ---- aiding samples (eqs. 14-16): order and staleness, alignment, stuck, gate, health
 
   void fuse(Sensor k) {
-    if (k == Sensor::inclinometer) fuse_inclinometer(*inputs_.inclinometer().front()), inputs_.inclinometer().pop();
-    else if (k == Sensor::compass) fuse_compass(*inputs_.compass().front()), inputs_.compass().pop();
-    else fuse_gps(*inputs_.gps().front()), inputs_.gps().pop();
+    if (k == Sensor::inclinometer) {
+      const InclinometerSample<Scalar>& s = *inputs_.inclinometer().front();
+      fuse_attitude_sensor(
+          k, s.time_us, Vec3(s.roll, s.pitch, Scalar(0)), [&] { alignment_.inclinometers(s.roll, s.pitch); },
+          [&](auto& f, const Quat& q) { return f.update_inclinometers_at(q, s.roll, s.pitch); });
+      inputs_.inclinometer().pop();
+    } else if (k == Sensor::compass) {
+      const CompassSample<Scalar>& s = *inputs_.compass().front();
+      fuse_attitude_sensor(k, s.time_us, Vec3(s.yaw, Scalar(0), Scalar(0)), [&] { alignment_.compass(s.yaw); },
+                           [&](auto& f, const Quat& q) { return f.update_compass_at(q, s.yaw); });
+      inputs_.compass().pop();
+    } else {
+      fuse_gps(*inputs_.gps().front());
+      inputs_.gps().pop();
+    }
   }
 
   /// Order, staleness (against the IMU's time) and finiteness; true when the sample may be used.
@@ -169,38 +179,23 @@ class Estimator {
   /// Marks the sample used (for order and timeouts).
   void mark_used(Sensor k, TimeUs t) { have_last_[index(k)] = true, status(k).last_time_us = t; }
 
-  /// The stuck detector (not while aligning); true when the sample is stuck (counted, dropped).
+  /// The stuck detector; true when the sample is stuck (counted, dropped).
   bool stuck(Sensor k, const Vec3& value) {
-    if (mode_ == EstimatorMode::waiting_for_attitude) return false;
     const bool stuck = health_[index(k)].stuck(value == last_value_[index(k)]);
     if (stuck) count(status(k), Status::stuck, status(k).stuck);
     else last_value_[index(k)] = value;
     return stuck;
   }
 
-  void fuse_inclinometer(const InclinometerSample<Scalar>& s) {
-    if (!admissible(Sensor::inclinometer, s.time_us, is_finite(s.roll) && is_finite(s.pitch))) return;
-    mark_used(Sensor::inclinometer, s.time_us);
-    if (stuck(Sensor::inclinometer, Vec3(s.roll, s.pitch, Scalar(0)))) return;
-    if (mode_ == EstimatorMode::waiting_for_attitude) {
-      alignment_.inclinometers(s.roll, s.pitch);
-      return try_align(Sensor::inclinometer);
-    }
-    const Quat q_at = attitude_at(s.time_us, status(Sensor::inclinometer));
-    fuse_with_health(Sensor::inclinometer, attitude_,
-                     [&](auto& f) { return f.update_inclinometers_at(q_at, s.roll, s.pitch); });
-  }
-
-  void fuse_compass(const CompassSample<Scalar>& s) {
-    if (!admissible(Sensor::compass, s.time_us, is_finite(s.yaw))) return;
-    mark_used(Sensor::compass, s.time_us);
-    if (stuck(Sensor::compass, Vec3(s.yaw, Scalar(0), Scalar(0)))) return;
-    if (mode_ == EstimatorMode::waiting_for_attitude) {
-      alignment_.compass(s.yaw);
-      return try_align(Sensor::compass);
-    }
-    const Quat q_at = attitude_at(s.time_us, status(Sensor::compass));
-    fuse_with_health(Sensor::compass, attitude_, [&](auto& f) { return f.update_compass_at(q_at, s.yaw); });
+  /// Inclinometers or compass: align with the sample, or update against the attitude at its time.
+  template <typename Align, typename Update>
+  void fuse_attitude_sensor(Sensor k, TimeUs t, const Vec3& value, const Align& align, const Update& update) {
+    if (!admissible(k, t, is_finite(value))) return;
+    mark_used(k, t);
+    if (mode_ == EstimatorMode::waiting_for_attitude) return align(), try_align(k);
+    if (stuck(k, value)) return;
+    const Quat q_at = attitude_at(t, status(k));
+    fuse_with_health(k, attitude_, [&](auto& f) { return update(f, q_at); });
   }
 
   void fuse_gps(const GpsSample<Scalar>& s) {
@@ -240,22 +235,14 @@ class Estimator {
     return fused;
   }
 
-  /// Two sensors that fail together point at what they share. Inclinometers and compass share only
-  /// the attitude; an attitude sensor and GPS share it too (a tilt error puts gravity into the
-  /// accelerometers' integral). So either pair re-opens the attitude and bias covariance (the gyros,
-  /// a bias jump, are the likelier culprit), and with GPS among them the translational one as well,
-  /// wide enough for the last GPS innovation: the still failed sensors then pass the gate and
-  /// recover by the usual rule. A sensor failing alone is taken to be at fault.
+  /// Sensors failing together implicate the attitude (fault_policy.hpp).
   void suspect_attitude() {
-    const bool inc = health_[1].failed(), cmp = health_[2].failed(), gps = health_[3].failed();
-    if (!((inc && cmp) || (gps && (inc || cmp)))) return;
-    reopen_attitude();
-    if (!gps || !translation_.initialised()) return;
+    const Suspect what = suspect(health_[1].failed(), health_[2].failed(), health_[3].failed());
+    if (what != Suspect::none) reopen_attitude();
+    if (what != Suspect::attitude_and_translation || !translation_.initialised()) return;
     const auto& c = config_.translation;
-    Vector6<Scalar> d = initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity);
-    const Scalar tau = std::max(Scalar(1), seconds<Scalar>(std::max<TimeUs>(0, last_imu_us_ - last_gps_fused_us_)));
-    d.template head<3>() = d.template head<3>().cwiseMax(gps_innovation_.cwiseAbs2());
-    d.template tail<3>() = d.template tail<3>().cwiseMax(gps_innovation_.cwiseAbs2() / (tau * tau));
+    const Vector6<Scalar> d = reopened_translation(initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity),
+                                                   gps_innovation_, seconds<Scalar>(last_imu_us_ - last_gps_fused_us_));
     translation_.initialise(translation_.position(), translation_.velocity(), Matrix6<Scalar>(d.asDiagonal()));
     ++estimate_.translation_resets;
   }
@@ -279,8 +266,7 @@ class Estimator {
 
   void try_align(Sensor k) {
     count(status(k), Status::ok, status(k).fused);
-    if (!alignment_.ready() || config_status_ != Status::ok || attitude_.initialise(alignment_.attitude()) != Status::ok)
-      return;
+    if (!alignment_.ready() || attitude_.initialise(alignment_.attitude()) != Status::ok) return;
     dr_.initialise_attitude(alignment_.attitude());
     mode_ = EstimatorMode::waiting_for_position;
   }
@@ -301,12 +287,10 @@ class Estimator {
   void reinitialise() {
     Vec3 a = Vec3::Zero();
     Scalar span = Scalar(0);
-    if (translation_.initialised()) {
-      const bool mean = history_.mean_acceleration(a, span);
-      carry_.capture(last_imu_us_, translation_.velocity(), mean, a, span, config_.translation.sigma_q);
-    } else {
-      carry_.cancel();
-    }
+    const bool mean = history_.mean_acceleration(a, span);
+    const Scalar q = config_.translation.sigma_q;
+    if (translation_.initialised()) carry_.capture(last_imu_us_, translation_.velocity(), mean, a, span, q);
+    else carry_.cancel();
     attitude_.reset(), translation_.reset(), dr_.reset(), alignment_.reset(), history_.clear();
     mode_ = EstimatorMode::waiting_for_attitude;
     ++estimate_.reinitialisations;
