@@ -1,6 +1,7 @@
 // The library's Estimator as the controller's feedback (the paper's Figure 5): every sensor sample
 // is handed to a heliest::Estimator<double> at its arrival time with its time of validity as the
-// time tag (so GPS latency is the estimator's business), step() runs once per IMU sample, and the
+// time tag (so GPS latency is the estimator's business), step(now) runs after every sample with its
+// arrival time as now (the simulation clock is the sensors' clock), and the
 // controller reads the filters' estimate (EstimatorObserver) or the dead reckoning the estimator
 // runs beside them (DeadReckoningObserver: gyros alone for attitude, no bias estimate;
 // accelerometers rotated by that attitude).
