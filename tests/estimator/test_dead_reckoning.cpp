@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "heliest/estimator/dead_reckoning.hpp"
+#include "heliest/translation/translation_filter.hpp"
 #include "support.hpp"
 #include "trajectory.hpp"
 
@@ -61,6 +62,25 @@ TEST(DeadReckoningTest, FloatTurnStaysClose) {
   const auto [p, a] = run<float>(tr, 60.0, 0.01);
   EXPECT_LT(p, 1.0);
   EXPECT_LT(a, 1e-3);
+}
+
+TEST(DeadReckoningTest, NeedsNoTranslationFilter) {
+  // Only the nominal integration: a config the translational filter refuses (no GPS noise, so no
+  // steady state to solve) does not stop dead reckoning, which uses its gravity and dt limits only.
+  heliest::TranslationFilterConfig<double> cfg;
+  cfg.sigma_gps = -1;
+  EXPECT_EQ(heliest::TranslationFilter<double>(cfg).config_status(), heliest::Status::bad_noise);
+  Trajectory tr;
+  tr.V = 0, tr.Om = 0, tr.climb = 0, tr.roll_amp = 0, tr.pitch_amp = 0;
+  tr.a0 = Eigen::Vector3d(0.2, 0, 0);
+  cfg.gravity = heliest::test::kGravity;
+  heliest::DeadReckoning<double> dr(cfg);
+  ASSERT_EQ(dr.initialise(tr.attitude(0), tr.position(0), tr.velocity(0)), heliest::Status::ok);
+  for (int k = 1; k <= 100; ++k) {
+    const double t0 = (k - 1) * 0.01, t1 = k * 0.01;
+    ASSERT_EQ(dr.propagate_increment(tr.delta_theta(t0, t1), tr.delta_velocity(t0, t1), 0.01), heliest::Status::ok);
+  }
+  EXPECT_LT((dr.position() - tr.position(1.0)).norm(), 1e-9);  // 0.1 m travelled from the acceleration
 }
 
 }  // namespace

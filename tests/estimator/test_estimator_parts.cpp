@@ -94,6 +94,35 @@ TEST(ImuCheck, IntervalsOnTimeLostFramesAndTooLong) {
   EXPECT_FALSE(time_in_range(-(TimeUs(1) << 62)));
 }
 
+TEST(ImuInput, AdmitsInOrderAndBridgesLostFramesWithTheLastSample) {
+  ImuInput<double> in;
+  const double range = 100 * deg, acc = 10 * g0;
+  ImuSample<double> a;
+  a.time_us = 10000;
+  a.delta_theta = Vector3<double>(1e-3, -2e-3, 4e-4);
+  a.delta_velocity = Vector3<double>(0.01, 0, -0.098);
+  auto v = in.admit(a, 10000, range, acc, 200000);
+  ASSERT_EQ(v.status, Status::ok);
+  EXPECT_EQ(v.dt, 0.01);  // dt 0: the nominal period
+  EXPECT_EQ(v.interval, ImuInterval::on_time);  // the first sample has no interval before it
+  in.accept(a, v.dt);
+  ImuSample<double> late = a;
+  late.time_us = 10000;
+  EXPECT_EQ(in.admit(late, 10000, range, acc, 200000).status, Status::out_of_order);
+  late.time_us = 60000;  // 40 ms lost before its 10 ms
+  v = in.admit(late, 10000, range, acc, 200000);
+  ASSERT_EQ(v.interval, ImuInterval::lost_frames);
+  EXPECT_NEAR(v.missing, 0.04, 1e-15);
+  const ImuSample<double> b = in.bridge(v.missing);  // increments over 40 ms: 4 x those over 10 ms
+  EXPECT_LT((b.delta_theta - 4 * a.delta_theta).norm(), 1e-17);
+  EXPECT_LT((b.delta_velocity - 4 * a.delta_velocity).norm(), 1e-15);
+  ImuSample<double> r = a;
+  r.rates = true;
+  in.accept(r, 0.01);
+  EXPECT_EQ(in.bridge(0.04).delta_theta, a.delta_theta);  // rates are held as they are
+  EXPECT_EQ(in.last_us(), 10000);
+}
+
 // ---- step history --------------------------------------------------------------------------------
 
 // Constant-acceleration motion, recorded every 10 ms: the oracle is the closed form.

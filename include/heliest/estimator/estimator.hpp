@@ -63,11 +63,11 @@ class Estimator {
   /// The loop (section 4): every queued IMU sample is one base step, then every aiding sample the
   /// IMU has reached is fused in time order; the estimate is published with timeouts against now.
   const Estimate<Scalar>& step(TimeUs now) {
-    if (!time_in_range(now)) now = last_imu_us_;
+    if (!time_in_range(now)) now = imu_.last_us();
     ImuSample<Scalar> s;
     while (inputs_.imu().pop(s)) process_imu(s);
     // Aligning, every queued sample is due (they are what aligns the attitude).
-    const auto next = [&] { return inputs_.next_due(last_imu_us_, mode_ == EstimatorMode::waiting_for_attitude); };
+    const auto next = [&] { return inputs_.next_due(imu_.last_us(), mode_ == EstimatorMode::waiting_for_attitude); };
     for (Sensor k = next(); k != Sensor::none; k = next()) fuse(k);
     if (config_.check_integrity) check_integrity();
     publish(now);
@@ -97,39 +97,32 @@ class Estimator {
 
   void process_imu(const ImuSample<Scalar>& s) {
     SensorStatus& st = status(Sensor::imu);
-    if (!time_in_range(s.time_us)) return count(st, Status::bad_time, st.invalid);
-    if (have_imu_ && s.time_us <= last_imu_us_) return count(st, Status::out_of_order, st.out_of_order);
-    const Scalar dt = s.dt > Scalar(0) ? s.dt : seconds<Scalar>(config_.imu_period_us);
-    const Status valid = check_imu(s, dt, config_.gyro_range_per_axis, config_.accelerometer_range_per_axis);
-    if (valid == Status::non_finite_input) return count(st, valid, st.invalid);
-    if (valid != Status::ok) return latch(flag_imu_saturated), count(st, valid, st.saturated);  // lost: bridged
-    Scalar missing = Scalar(0);
-    const ImuInterval gap = have_imu_ ? classify_interval(last_imu_us_, s.time_us, dt, config_.max_imu_gap_us, missing)
-                                      : ImuInterval::on_time;
-    if (gap == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
+    const auto v = imu_.admit(s, config_.imu_period_us, config_.gyro_range_per_axis,
+                              config_.accelerometer_range_per_axis, config_.max_imu_gap_us);
+    if (v.status == Status::out_of_order) return count(st, v.status, st.out_of_order);
+    if (v.status == Status::rate_out_of_range || v.status == Status::specific_force_out_of_range)
+      return latch(flag_imu_saturated), count(st, v.status, st.saturated);  // lost: bridged by the next
+    if (v.status != Status::ok) return count(st, v.status, st.invalid);
+    if (v.interval == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
     if (mode_ == EstimatorMode::waiting_for_attitude) {
-      accept_imu(s, dt);
+      imu_.accept(s, v.dt);
       return count(st, Status::not_initialised, st.unused);
     }
-    if (gap == ImuInterval::lost_frames) {  // hold the last sample's rate and acceleration over the lost frames
+    if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
+      const ImuSample<Scalar> b = imu_.bridge(v.missing);
+      propagate(b.delta_theta, b.delta_velocity, b.rates, v.missing);
       ++estimate_.imu_gaps;
-      const Scalar scale = last_imu_.rates ? Scalar(1) : missing / last_dt_;
-      propagate(last_imu_.delta_theta * scale, last_imu_.delta_velocity * scale, last_imu_.rates, missing);
     }
-    if (const Status ps = propagate(s.delta_theta, s.delta_velocity, s.rates, dt); ps != Status::ok)
+    if (const Status ps = propagate(s.delta_theta, s.delta_velocity, s.rates, v.dt); ps != Status::ok)
       return count(st, ps, st.invalid);
-    accept_imu(s, dt);
+    imu_.accept(s, v.dt);
     const bool pos = translation_.initialised();
     const Vec3 zero = Vec3::Zero();
-    history_.record({s.time_us, dt, attitude_.quaternion(), pos ? translation_.position() : zero,
+    history_.record({s.time_us, v.dt, attitude_.quaternion(), pos ? translation_.position() : zero,
                      pos ? translation_.velocity() : zero, pos ? translation_.acceleration() : zero, pos});
     ++estimate_.steps;
     st.last_time_us = s.time_us;
     count(st, Status::ok, st.fused);
-  }
-
-  void accept_imu(const ImuSample<Scalar>& s, Scalar dt) {
-    last_imu_ = s, last_dt_ = dt, last_imu_us_ = s.time_us, have_imu_ = true;
   }
 
   /// The attitude decides whether the step is taken; a translational step the filter refuses
@@ -170,7 +163,7 @@ class Estimator {
     SensorStatus& st = status(k);
     if (!time_in_range(t)) return count(st, Status::bad_time, st.invalid), false;
     if (have_last_[index(k)] && t <= st.last_time_us) return count(st, Status::out_of_order, st.out_of_order), false;
-    if (mode_ != EstimatorMode::waiting_for_attitude && last_imu_us_ - t > config_.max_latency_us)
+    if (mode_ != EstimatorMode::waiting_for_attitude && imu_.last_us() - t > config_.max_latency_us)
       return count(st, Status::stale_sample, st.stale), false;
     if (!finite) return count(st, Status::non_finite_input, st.invalid), false;
     return true;
@@ -241,8 +234,9 @@ class Estimator {
     if (what != Suspect::none) reopen_attitude();
     if (what != Suspect::attitude_and_translation || !translation_.initialised()) return;
     const auto& c = config_.translation;
-    const Vector6<Scalar> d = reopened_translation(initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity),
-                                                   gps_innovation_, seconds<Scalar>(last_imu_us_ - last_gps_fused_us_));
+    const Scalar since_fix = seconds<Scalar>(imu_.last_us() - last_gps_fused_us_);
+    const Vector6<Scalar> d =
+        reopened_translation(initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity), gps_innovation_, since_fix);
     translation_.initialise(translation_.position(), translation_.velocity(), Matrix6<Scalar>(d.asDiagonal()));
     ++estimate_.translation_resets;
   }
@@ -289,7 +283,7 @@ class Estimator {
     Scalar span = Scalar(0);
     const bool mean = history_.mean_acceleration(a, span);
     const Scalar q = config_.translation.sigma_q;
-    if (translation_.initialised()) carry_.capture(last_imu_us_, translation_.velocity(), mean, a, span, q);
+    if (translation_.initialised()) carry_.capture(imu_.last_us(), translation_.velocity(), mean, a, span, q);
     else carry_.cancel();
     attitude_.reset(), translation_.reset(), dr_.reset(), alignment_.reset(), history_.clear();
     mode_ = EstimatorMode::waiting_for_attitude;
@@ -312,7 +306,7 @@ class Estimator {
   void latch(std::uint32_t flag) { estimate_.flags_latched |= flag; }
 
   void publish(TimeUs now) {
-    estimate_.time_us = last_imu_us_, estimate_.now_us = now, estimate_.mode = mode_;
+    estimate_.time_us = imu_.last_us(), estimate_.now_us = now, estimate_.mode = mode_;
     publish_state(estimate_, attitude_, translation_, dr_);
     const TimeUs periods[] = {config_.imu_period_us, config_.attitude_sensor_period_us,
                               config_.attitude_sensor_period_us, config_.gps_period_us};
@@ -320,8 +314,8 @@ class Estimator {
     for (std::size_t i = 0; i < sensor_count; ++i) {
       SensorStatus& st = sensors_[i];
       st.received = inputs_.received(Sensor(i)), st.dropped = inputs_.dropped(Sensor(i));
-      const bool have = i == 0 ? have_imu_ : have_last_[i];
-      publish_sensor(i, st, health_[i], have, i == 0 ? last_imu_us_ : st.last_time_us, now,
+      const bool have = i == 0 ? imu_.have() : have_last_[i];
+      publish_sensor(i, st, health_[i], have, i == 0 ? imu_.last_us() : st.last_time_us, now,
                      TimeUs(config_.timeout_periods) * periods[i], estimate_.flags_now, estimate_.flags_latched);
     }
     estimate_.imu = sensors_[0], estimate_.inclinometer = sensors_[1], estimate_.compass = sensors_[2];
@@ -342,10 +336,8 @@ class Estimator {
   SensorStatus sensors_[sensor_count];
   bool have_last_[sensor_count] = {};
   Vec3 last_value_[sensor_count] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // the stuck detector's
-  ImuSample<Scalar> last_imu_;
-  Scalar last_dt_ = Scalar(0);
-  TimeUs last_imu_us_ = 0, last_gps_fused_us_ = 0;
-  bool have_imu_ = false;
+  ImuInput<Scalar> imu_;
+  TimeUs last_gps_fused_us_ = 0;
   EstimatorMode mode_ = EstimatorMode::waiting_for_attitude;
   Vec3 gps_innovation_ = Vec3::Zero();  // of the latest fix fused or gated
   Estimate<Scalar> estimate_;

@@ -1,6 +1,7 @@
 #pragma once
-// Validation of one IMU sample before it may drive a step, and the classification of the interval
-// since the previous one (on time, lost frames to bridge, a gap too long to bridge).
+// The IMU front end: validation of one IMU sample before it may drive a step, the classification
+// of the interval since the previous one (on time, lost frames to bridge, a gap too long to
+// bridge), and the bridge itself (the last accepted sample held over the lost frames).
 
 #include "heliest/common/finite.hpp"
 #include "heliest/common/status.hpp"
@@ -13,7 +14,8 @@ namespace heliest {
 /// specific_force_out_of_range (an axis at or beyond its range: a saturated sensor reads its full
 /// scale, so the sample is not the motion). dt is the sample's interval (its own, or the nominal).
 template <typename Scalar>
-Status check_imu(const ImuSample<Scalar>& s, Scalar dt, Scalar gyro_range_per_axis, Scalar accelerometer_range_per_axis) {
+Status check_imu(const ImuSample<Scalar>& s, Scalar dt, Scalar gyro_range_per_axis,
+                 Scalar accelerometer_range_per_axis) {
   if (!is_finite(s.delta_theta) || !is_finite(s.delta_velocity) || !is_finite(s.dt) || !is_finite(dt))
     return Status::non_finite_input;
   const Scalar per = s.rates ? Scalar(1) : dt;
@@ -37,5 +39,50 @@ ImuInterval classify_interval(TimeUs previous_us, TimeUs t_us, Scalar dt, TimeUs
   if (t_us - previous_us > max_gap_us) return ImuInterval::too_long;
   return missing > Scalar(0.5) * dt ? ImuInterval::lost_frames : ImuInterval::on_time;
 }
+
+/// The IMU samples accepted so far, as far as the next one's admission and a bridge need them.
+template <typename Scalar>
+class ImuInput {
+ public:
+  struct Verdict {
+    Status status = Status::ok;  ///< ok, bad_time, out_of_order, non_finite_input, *_out_of_range
+    Scalar dt = Scalar(0);       ///< s: the sample's interval (its own, or the nominal one)
+    ImuInterval interval = ImuInterval::on_time;
+    Scalar missing = Scalar(0);  ///< s lost before the sample's interval (lost_frames)
+  };
+
+  /// Whether s may drive a step, and the interval since the last accepted sample.
+  Verdict admit(const ImuSample<Scalar>& s, TimeUs nominal_period_us, Scalar gyro_range_per_axis,
+                Scalar accelerometer_range_per_axis, TimeUs max_gap_us) const {
+    Verdict v;
+    if (!time_in_range(s.time_us)) return v.status = Status::bad_time, v;
+    if (have_ && s.time_us <= last_.time_us) return v.status = Status::out_of_order, v;
+    v.dt = s.dt > Scalar(0) ? s.dt : seconds<Scalar>(nominal_period_us);
+    v.status = check_imu(s, v.dt, gyro_range_per_axis, accelerometer_range_per_axis);
+    if (v.status == Status::ok && have_)
+      v.interval = classify_interval(last_.time_us, s.time_us, v.dt, max_gap_us, v.missing);
+    return v;
+  }
+
+  void accept(const ImuSample<Scalar>& s, Scalar dt) { last_ = s, last_dt_ = dt, have_ = true; }
+
+  /// The last accepted sample held over `missing` seconds: rates as they are, increments scaled
+  /// by missing / its interval. Its time and dt are left as they were (the caller has `missing`).
+  ImuSample<Scalar> bridge(Scalar missing) const {
+    ImuSample<Scalar> b = last_;
+    const Scalar scale = last_.rates ? Scalar(1) : missing / last_dt_;
+    b.delta_theta *= scale;
+    b.delta_velocity *= scale;
+    return b;
+  }
+
+  bool have() const { return have_; }
+  TimeUs last_us() const { return have_ ? last_.time_us : 0; }
+
+ private:
+  ImuSample<Scalar> last_;
+  Scalar last_dt_ = Scalar(0);
+  bool have_ = false;
+};
 
 }  // namespace heliest
