@@ -81,6 +81,12 @@ TEST(DeadReckoningTest, NeedsNoTranslationFilter) {
     ASSERT_EQ(dr.propagate_increment(tr.delta_theta(t0, t1), tr.delta_velocity(t0, t1), 0.01), heliest::Status::ok);
   }
   EXPECT_LT((dr.position() - tr.position(1.0)).norm(), 1e-9);  // 0.1 m travelled from the acceleration
+  // Its own settings are validated in the constructor.
+  EXPECT_EQ(dr.config_status(), heliest::Status::ok);
+  cfg.max_dt = cfg.min_dt;
+  heliest::DeadReckoning<double> bad(cfg);
+  EXPECT_EQ(bad.config_status(), heliest::Status::bad_noise);
+  EXPECT_EQ(bad.initialise(tr.attitude(0)), heliest::Status::bad_noise);
 }
 
 }  // namespace

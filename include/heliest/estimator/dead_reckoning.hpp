@@ -4,6 +4,8 @@
 // velocity from the accelerometers rotated by that attitude (NominalMotion: the nominal integration
 // only; no covariance, no steady-state gain, nothing solved at construction).
 
+#include <cmath>
+
 #include "heliest/attitude/gyro_integrator.hpp"
 #include "heliest/attitude/propagation.hpp"
 #include "heliest/common/finite.hpp"
@@ -20,11 +22,17 @@ class DeadReckoning {
   using Quat = Quaternion<Scalar>;
   using Vec3 = Vector3<Scalar>;
 
-  /// Takes gravity and the interval limits (min_dt, max_dt) from the translational settings.
+  /// Takes gravity and the interval limits (min_dt, max_dt) from the translational settings,
+  /// validated here (config_status(): bad_noise unless gravity is finite and 0 < min_dt < max_dt).
   explicit DeadReckoning(const TranslationFilterConfig<Scalar>& translation = TranslationFilterConfig<Scalar>())
       : min_dt_(translation.min_dt), max_dt_(translation.max_dt) {
     motion_.gravity = Vec3(Scalar(0), Scalar(0), translation.gravity);
+    const bool ok =
+        std::isfinite(translation.gravity) && min_dt_ > Scalar(0) && max_dt_ > min_dt_ && std::isfinite(max_dt_);
+    config_status_ = ok ? Status::ok : Status::bad_noise;
   }
+
+  Status config_status() const { return config_status_; }
 
   /// Starts from a known attitude, position (m, NED) and velocity (m/s).
   Status initialise(const Quat& q0, const Vec3& r0 = Vec3::Zero(), const Vec3& u0 = Vec3::Zero()) {
@@ -34,6 +42,7 @@ class DeadReckoning {
 
   /// Starts the attitude only; position follows with initialise_position().
   Status initialise_attitude(const Quat& q0) {
+    if (config_status_ != Status::ok) return config_status_;
     if (!is_finite(q0.coeffs())) return Status::non_finite_input;
     q_ = q0.normalized().canonical();
     gyro_.reset();
@@ -88,6 +97,7 @@ class DeadReckoning {
   GyroIntegrator<Scalar> gyro_;
   NominalMotion<Scalar> motion_;
   Scalar min_dt_, max_dt_;
+  Status config_status_ = Status::ok;
   bool attitude_ = false, position_ = false;
 };
 
