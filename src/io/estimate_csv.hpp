@@ -17,15 +17,16 @@ namespace heliest::io {
 
 // In order. mode: EstimatorMode (0 waiting for attitude, 1 waiting for position, 2 navigating);
 // q1..q4: the JPL quaternion, navigation to body, q4 scalar; p, q, r: bias-corrected body rate;
-// sd_*: square roots of the covariance diagonals; flags: the EstimatorFlag bits.
-inline constexpr std::array<const char*, 33> kEstimateColumns = {
+// sd_*: square roots of the covariance diagonals; flags_now: the EstimatorFlag bits of conditions
+// present at this step; flags_latched: those that have happened since start (docs/estimator.md).
+inline constexpr std::array<const char*, 34> kEstimateColumns = {
     "mode",          "phi[rad]",         "theta[rad]",       "psi[rad]",         "north[m]",
     "east[m]",       "down[m]",          "vn[m/s]",          "ve[m/s]",          "vd[m/s]",
     "q1",            "q2",               "q3",               "q4",               "p[rad/s]",
     "q[rad/s]",      "r[rad/s]",         "bias_p[rad/s]",    "bias_q[rad/s]",    "bias_r[rad/s]",
     "sd_dtheta_x[rad]", "sd_dtheta_y[rad]", "sd_dtheta_z[rad]", "sd_bias_p[rad/s]", "sd_bias_q[rad/s]",
     "sd_bias_r[rad/s]", "sd_north[m]",   "sd_east[m]",       "sd_down[m]",       "sd_vn[m/s]",
-    "sd_ve[m/s]",    "sd_vd[m/s]",       "flags"};
+    "sd_ve[m/s]",    "sd_vd[m/s]",       "flags_now",        "flags_latched"};
 
 // The estimate's column names, each with `prefix`, each after a comma (",est_mode,est_phi[rad]...").
 inline std::string estimate_columns(const char* prefix = "") {
@@ -63,7 +64,8 @@ void append_estimate_fields(std::string& s, const Estimate<Scalar>& e) {
   for (int i = 0; i < 3; ++i) put(s, double(e.gyro_bias[i]));
   for (int i = 0; i < 6; ++i) put(s, std::sqrt(std::max(0.0, double(e.attitude_variance(i)))));
   for (int i = 0; i < 6; ++i) put(s, std::sqrt(std::max(0.0, double(e.translation_variance(i)))));
-  put(s, static_cast<unsigned long long>(e.flags));
+  put(s, static_cast<unsigned long long>(e.flags_now));
+  put(s, static_cast<unsigned long long>(e.flags_latched));
 }
 
 // Appends empty fields where an estimate is absent.

@@ -44,14 +44,22 @@ class EstimatorLoop {
       return InputKind::kNotInput;
     }
     const InputKind kind = input_.push(est_, s.message, s.time_us);
+    if (!have_time_ || s.time_us > latest_us_) latest_us_ = s.time_us, have_time_ = true;
     if (kind == InputKind::kImu) {
-      // The one call of step() for heliest-run and heliest-soak. With Estimator::step(TimeUs now)
-      // it becomes step(s.time_us) here, and a live source's idle turns call it with the clock.
-      const auto& e = est_.step();  // the fixed-rate loop: one step per increment
+      // The loop's step for heliest-run and heliest-soak: one per increment, at the latest time
+      // tag received (the sensor unit's clock: the time it is now, as far as the frames tell).
+      const auto& e = est_.step(latest_us_);
       if (csv_) *csv_ << estimate_csv_row(e);
       if (send_) publish(e);
     }
     return kind;
+  }
+
+  // A turn with nothing to read (a live source's poll timed out): the loop still runs on the clock,
+  // at the latest time tag plus the host time since it arrived, so that a silent sensor, the IMU
+  // included, is reported timed out (Estimator::step(now)). Nothing before the first sample.
+  void idle(TimeUs since_latest_us) {
+    if (have_time_) est_.step(latest_us_ + since_latest_us);
   }
 
   const EstimatorInput& input() const { return input_; }
@@ -91,6 +99,8 @@ class EstimatorLoop {
   bool have_slot_ = false;
   PublishCounts publish_;
   std::uint64_t before_zero_ = 0;
+  TimeUs latest_us_ = 0;
+  bool have_time_ = false;
 };
 
 }  // namespace heliest::io

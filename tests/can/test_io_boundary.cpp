@@ -255,10 +255,10 @@ TEST(EstimateCsv, OneSchemaWithUnitsAndRowsThatParseBack) {
   ASSERT_EQ(header.back(), '\n');
   header.pop_back();
   const auto names = split(header);
-  ASSERT_EQ(names.size(), 34U);
+  ASSERT_EQ(names.size(), 35U);
   EXPECT_EQ(names[0], "time[s]");
   for (const std::string& n : names) {  // every column has a unit, but the integer codes and q1..q4
-    if (n != "mode" && n != "flags" && n.size() != 2) {
+    if (n != "mode" && n.rfind("flags_", 0) != 0 && n.size() != 2) {
       EXPECT_NE(n.find('['), std::string::npos) << n;
     }
   }

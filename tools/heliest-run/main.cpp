@@ -176,6 +176,7 @@ int main(int argc, char** argv) {
     if (st == io::SourceStatus::kIdle) {
       idle += kPollMs * 1e-3;
       if (o.idle_s > 0 && idle >= o.idle_s) break;
+      loop.idle(from_seconds(idle));  // timeouts keep running while the bus is silent
       continue;
     }
     idle = 0;
@@ -191,7 +192,7 @@ int main(int argc, char** argv) {
   std::cerr << "heliest-run: estimator: steps " << e.steps << ", mode " << mode_name(e.mode)
             << ", IMU gaps bridged " << e.imu_gaps << ", re-initialisations " << e.reinitialisations
             << ", covariance repairs " << e.covariance_repairs << ", attitude resets " << e.attitude_resets
-            << ", translation resets " << e.translation_resets << ", flags 0x" << std::hex << e.flags << std::dec
+            << ", translation resets " << e.translation_resets << ", flags 0x" << std::hex << (e.flags_now | e.flags_latched) << std::dec
             << "\n";
   std::cerr << "heliest-run: IMU interval from its time tags " << loop.input().imu_period_us() << " us\n";
   print_sensor(std::cerr, "imu", e.imu);

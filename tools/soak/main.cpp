@@ -281,7 +281,7 @@ int main(int argc, char** argv) {
      << malformed << ", \"records\": " << records << ", \"decoded\": " << decode.decoded() << ", \"rejected\": "
      << decode.rejected() << ", \"time_tag_rejected\": " << time_rejected << ", \"increments_lost\": "
      << ss.time.missing_increments << ",\n  \"estimator\": {\"steps\": " << e.steps << ", \"imu_gaps\": "
-     << e.imu_gaps << ", \"reinitialisations\": " << e.reinitialisations << ", \"flags\": " << e.flags;
+     << e.imu_gaps << ", \"reinitialisations\": " << e.reinitialisations << ", \"flags_now\": " << e.flags_now << ", \"flags_latched\": " << e.flags_latched;
   for (int i = 0; i < 4; ++i)
     js << ", \"" << names[i] << "\": {\"received\": " << st[i]->received << ", \"fused\": " << st[i]->fused
        << ", \"gated\": " << st[i]->gated << ", \"invalid\": " << st[i]->invalid << ", \"isolated\": "

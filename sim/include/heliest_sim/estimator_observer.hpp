@@ -1,6 +1,7 @@
 // The library's Estimator as the controller's feedback (the paper's Figure 5): every sensor sample
 // is handed to a heliest::Estimator<double> at its arrival time with its time of validity as the
-// time tag (so GPS latency is the estimator's business), step() runs once per IMU sample, and the
+// time tag (so GPS latency is the estimator's business), step(now) runs after every sample with its
+// arrival time as now (the simulation clock is the sensors' clock), and the
 // controller reads the filters' estimate (EstimatorObserver) or the dead reckoning the estimator
 // runs beside them (DeadReckoningObserver: gyros alone for attitude, no bias estimate;
 // accelerometers rotated by that attitude).
@@ -20,7 +21,7 @@ namespace heliest_sim {
 heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s);
 
 // Simulator seconds to the estimator's integer microseconds.
-std::uint64_t to_microseconds(double t);
+heliest::TimeUs to_microseconds(double t);
 
 // JPL quaternion (navigation to body, q4 scalar) of a simulator attitude.
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb);
