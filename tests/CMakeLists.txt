@@ -16,10 +16,14 @@ include(GoogleTest)
 function(heliest_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE heliest::heliest heliest_project_flags GTest::gtest_main ${T_LIBS})
+  target_link_libraries(${name} PRIVATE heliest::heliest heliest_project_flags heliest_test_support GTest::gtest_main
+                        ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
+
+# The test support library (tests/support/: heliest_test_support, heliest_no_alloc_test()).
+add_subdirectory(support)
 
 # Each area keeps its own tests; an area appears here once it exists.
 foreach(area math attitude translation estimator embedded sim results can tools package fuzz hostile)

@@ -7,11 +7,12 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "attitude_truth.hpp"
+#include "support/attitude_world.hpp"
 #include "heliest/attitude/attitude_filter.hpp"
 #include "heliest/common/chi_square.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::Status;
@@ -27,7 +28,7 @@ struct NeesStats {
 template <typename Scalar>
 NeesStats monte_carlo(int runs, double duration, bool with_sigma_w_in_filter) {
   const double dt = 0.01;
-  const double sigma_b0 = 0.5 * M_PI / 180;
+  const double sigma_b0 = 0.5 * heliest::deg;
   double sum = 0, count = 0, bias_err = 0, bias_sigma = 0;
   for (int run = 0; run < runs; ++run) {
     heliest::test::Rng init(1000 + run);
@@ -80,7 +81,7 @@ TYPED_TEST(AttitudeFilterTest, NeesInsideChiSquareBoundsAndBiasConverges) {
   this->RecordProperty("anees", std::to_string(s.anees));
   // Bias: from 0.5 deg/s of initial uncertainty to an error of the size the filter claims.
   EXPECT_LT(s.final_bias_err, 3 * s.final_bias_sigma);
-  EXPECT_LT(s.final_bias_err, 0.02 * 0.5 * M_PI / 180 * std::sqrt(3.0));
+  EXPECT_LT(s.final_bias_err, 0.02 * 0.5 * heliest::deg * std::sqrt(3.0));
   std::printf("ANEES %.3f in [%.3f, %.3f]; final |bias error| %.3g rad/s (filter sigma %.3g)\n", s.anees, lo, hi,
               s.final_bias_err, s.final_bias_sigma);
 }
@@ -117,11 +118,11 @@ TYPED_TEST(AttitudeFilterTest, AttitudeUpdateMatchesScalarKalmanAlgebra) {
 TYPED_TEST(AttitudeFilterTest, YawInnovationWrapsAtPi) {
   using S = TypeParam;
   heliest::AttitudeFilter<S> f;
-  const double yaw = 179.0 * M_PI / 180;
+  const double yaw = 179.0 * heliest::deg;
   ASSERT_EQ(f.initialise(heliest::quaternion_from_euler(heliest::Euler<S>{S(0), S(0), S(yaw)})), Status::ok);
-  const auto r = f.update_compass(S(-179.0 * M_PI / 180));
+  const auto r = f.update_compass(S(-179.0 * heliest::deg));
   ASSERT_EQ(r.status, Status::ok);
-  EXPECT_NEAR(double(r.innovation(0)), 2.0 * M_PI / 180, 1e-5);
+  EXPECT_NEAR(double(r.innovation(0)), 2.0 * heliest::deg, 1e-5);
   // The estimate moved toward +180 and beyond, across the wrap, not back through 0.
   EXPECT_GT(std::fabs(double(f.euler().psi)), yaw - 1e-6);
 }
@@ -204,3 +205,4 @@ TYPED_TEST(AttitudeFilterTest, BadInputIsRejectedAndLeavesTheState) {
 }
 
 }  // namespace
+}  // namespace heliest::test

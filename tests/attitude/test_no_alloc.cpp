@@ -1,42 +1,61 @@
-// Propagation and every update with heap allocation made an error: Eigen's runtime malloc check
-// (EIGEN_RUNTIME_NO_MALLOC, set for this executable) plus a counting global operator new.
+// Propagation and every update with the heap watched: the counting operator new and Eigen's own
+// allocator counted through its runtime heap check (support/alloc_counter.hpp; counted in Release
+// builds too, where NDEBUG would otherwise compile Eigen's check out).
 
 #include <gtest/gtest.h>
 
 #include "heliest/attitude/attitude_filter.hpp"
-#include "alloc_counter.hpp"
+#include "support/alloc_counter.hpp"
 
+namespace heliest::test {
 namespace {
 
-using heliest::test::allocations;
-
 template <typename S>
-long allocations_in_filter_loop() {
-  heliest::AttitudeFilter<S> f;
-  f.initialise(heliest::Quaternion<S>());
-  const long before = allocations.load();
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int i = 0; i < 10000; ++i) {
-    f.propagate(heliest::Vector3<S>(S(0.1), S(-0.2), S(0.3)), S(0.01));
-    f.propagate_increment(heliest::Vector3<S>(S(0.001), S(-0.002), S(0.003)), S(0.01));
-    if (i % 10 == 0) {
-      f.update_inclinometers(S(0.01), S(-0.01));
-      f.update_compass(S(0.02));
-      f.update_attitude(heliest::Quaternion<S>());
+AllocationCount::Result allocations_in_filter_loop() {
+  AttitudeFilter<S> f;
+  f.initialise(Quaternion<S>());
+  const AllocationCount count;
+  {
+    const AllocationWindow no_heap;
+    for (int i = 0; i < 10000; ++i) {
+      f.propagate(Vector3<S>(S(0.1), S(-0.2), S(0.3)), S(0.01));
+      f.propagate_increment(Vector3<S>(S(0.001), S(-0.002), S(0.003)), S(0.01));
+      if (i % 10 == 0) {
+        f.update_inclinometers(S(0.01), S(-0.01));
+        f.update_compass(S(0.02));
+        f.update_attitude(Quaternion<S>());
+      }
     }
   }
-  Eigen::internal::set_is_malloc_allowed(true);
-  return allocations.load() - before;
+  return count.result();
 }
 
-TEST(NoAllocation, AttitudeFilterDouble) { EXPECT_EQ(allocations_in_filter_loop<double>(), 0); }
-TEST(NoAllocation, AttitudeFilterFloat) { EXPECT_EQ(allocations_in_filter_loop<float>(), 0); }
+TEST(NoAllocation, AttitudeFilterDouble) {
+  const auto r = allocations_in_filter_loop<double>();
+  EXPECT_EQ(r.news, 0);
+  EXPECT_EQ(r.eigen, 0);
+}
+TEST(NoAllocation, AttitudeFilterFloat) {
+  const auto r = allocations_in_filter_loop<float>();
+  EXPECT_EQ(r.news, 0);
+  EXPECT_EQ(r.eigen, 0);
+}
 
-TEST(NoAllocation, TheCounterWorks) {
-  const long before = allocations.load();
+// The oracle's own sanity, in this build type: a new and an Eigen dynamic matrix are both seen.
+TEST(NoAllocation, TheCountersWork) {
+  const AllocationCount count;
   int* volatile p = new int(3);  // volatile: the allocation may not be elided
   delete p;
-  EXPECT_EQ(allocations.load() - before, 1);
+  {
+    const AllocationWindow no_heap;
+    Eigen::MatrixXd m(8, 8);
+    m.setZero();
+    EXPECT_EQ(m.sum(), 0.0);
+  }
+  const auto r = count.result();
+  EXPECT_EQ(r.news, 1);
+  EXPECT_GE(r.eigen, 1);
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -12,6 +12,7 @@
 #include "heliest/attitude/propagation.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::test::Rng;
@@ -88,7 +89,7 @@ TEST(Propagation, HigherOrderForLinearRateAndTheCommutatorIsWhatMakesIt) {
 // Coning: a rate vector rotating about z at 1 Hz for 20 cycles, the motion that separates a good
 // attitude integrator from a bad one.
 struct Coning {
-  double A = 1.0, Om = 2 * M_PI, c = 0.2;
+  double A = 1.0, Om = heliest::two_pi, c = 0.2;
   Eigen::Vector3d rate(double t) const { return {A * std::cos(Om * t), A * std::sin(Om * t), c}; }
   Eigen::Vector3d increment(double t0, double t1) const {  // the exact integral of rate()
     return {A / Om * (std::sin(Om * t1) - std::sin(Om * t0)), -A / Om * (std::cos(Om * t1) - std::cos(Om * t0)),
@@ -162,3 +163,4 @@ TYPED_TEST(Propagation, IncrementFormIntegratesTheMeasuredIncrements) {
 }
 
 }  // namespace
+}  // namespace heliest::test

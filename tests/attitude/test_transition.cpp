@@ -9,7 +9,9 @@
 #include "heliest/attitude/process_noise.hpp"
 #include "heliest/attitude/transition.hpp"
 #include "support.hpp"
+#include "support/edge_cases.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::test::Rng;
@@ -40,8 +42,7 @@ Mat6d q_oracle(const Eigen::Vector3d& w, double dt, double sr, double sw) {
   return (Q + Q.transpose()) / 2;
 }
 
-// The rates tried: zero, tiny, random up to 35 rad/s of both signs, and pairs straddling every
-// series threshold of this scalar type.
+// The rates tried: zero, tiny, random up to 35 rad/s of both signs, and the edge-case set.
 template <typename Scalar>
 std::vector<std::pair<Eigen::Vector3d, double>> cases() {
   Rng rng(7);
@@ -52,11 +53,12 @@ std::vector<std::pair<Eigen::Vector3d, double>> cases() {
     for (int i = 0; i < 40; ++i) out.push_back({rng.unit3() * std::pow(10.0, rng.uniform(-6, std::log10(35.0))), dt});
     out.push_back({Eigen::Vector3d(35, -35, 35) / std::sqrt(3.0), dt});
   }
+  // The one edge-case set (support/edge_cases.hpp) as theta = |w| dt: zero, 1e-9, one ulp below and
+  // at every series threshold, the quaternion exponential's switches, near pi; each also 1e-6 to
+  // either side, since |w| dt recomputed in Scalar moves by an ulp.
   const double dt = 0.01;
-  for (int n = 1; n <= 5; ++n) {
-    const double th = double(heliest::kernels::SeriesTraits<Scalar>::threshold[n]);
-    for (double f : {1 - 1e-6, 1.0, 1 + 1e-6}) out.push_back({rng.unit3() * (th * f / dt), dt});
-  }
+  for (const EdgeCase& c : angle_edge_cases<Scalar>())
+    for (double f : {1 - 1e-6, 1.0, 1 + 1e-6}) out.push_back({rng.unit3() * (c.value * f / dt), dt});
   return out;
 }
 
@@ -88,7 +90,7 @@ TYPED_TEST(Transition, ProcessNoiseMatchesVanLoan) {
   using S = TypeParam;
   const double tol = heliest::test::is_float<S> ? 2e-5 : 1e-9;
   // Q_k is linear in sigma_r^2 and sigma_w^2: check each part alone at unit intensity, and the paper's.
-  const double paper_r = 0.009 * M_PI / 180, paper_w = 0.0005012 * M_PI / 180;
+  const double paper_r = 0.009 * heliest::deg, paper_w = 0.0005012 * heliest::deg;
   for (auto [sr, sw] : {std::pair{1.0, 0.0}, std::pair{0.0, 1.0}, std::pair{paper_r, paper_w}}) {
     for (const auto& [w, dt] : cases<S>()) {
       const auto Q = heliest::attitude_process_noise<S>(w.template cast<S>(), S(dt), S(sr), S(sw));
@@ -124,3 +126,4 @@ TYPED_TEST(Transition, PsiIsTheIntegralOfTheta) {
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cross-compiles the firmware translation unit (firmware.cpp around heliest::Estimator<float>) for
 # a Cortex-M4F, links it with a minimal start-up into an ELF, prints arm-none-eabi-size, and fails
-# when text > 64 KiB or data + bss > 8 KiB (issue 3's budget; section sizes are deterministic).
+# when text > 64 KiB or data + bss > 8 KiB (issue 3's budget; section sizes are deterministic) or when the
+# ELF defines any heap entry point (malloc, _malloc_r, _sbrk, ...: arm-none-eabi-nm).
 #   cross_build.sh SOURCE_DIR HELIEST_INCLUDE EIGEN_INCLUDE OUT_DIR
 # Exit 77 (ctest skip) when the ARM toolchain is missing and CI is not set; in CI that is a failure.
 set -euo pipefail
@@ -40,8 +41,13 @@ read -r text data bss _ < <("$size" -B "$out/firmware.elf" | tail -1)
 ram=$((data + bss))
 stack=$(sort -t$'\t' -k2 -n "$out"/firmware.su | tail -1 | cut -f2)
 echo "embedded: Cortex-M4F, -Os, float: text $text B, data $data B, bss $bss B (data+bss $ram B), largest stack frame ${stack:-?} B"
-if grep -qE '\b(malloc|_malloc_r|_sbrk)\b' "$out/firmware.map" && grep -qE '^ \.text\.(_?malloc|_malloc_r)' "$out/firmware.map"; then
-  echo "embedded: FAIL: malloc was linked in (see $out/firmware.map)" >&2
+# No heap: the ELF's own symbol table must define none of the allocator's entry points (a map-file
+# pattern can silently stop matching; the symbol table cannot). The map's "Archive member included
+# to satisfy reference" section names whoever pulled one in.
+nm=arm-none-eabi-nm
+heap=$("$nm" "$out/firmware.elf" | awk '$2 ~ /^[TtWw]$/ && $3 ~ /^(malloc|_malloc_r|free|_free_r|calloc|_calloc_r|realloc|_realloc_r|_sbrk|_sbrk_r|memalign|_memalign_r|aligned_alloc)$/ {print $3}' | sort -u | tr '\n' ' ')
+if [[ -n "$heap" ]]; then
+  echo "embedded: FAIL: the heap is linked in: ${heap}(see $out/firmware.map)" >&2
   exit 1
 fi
 fail=0

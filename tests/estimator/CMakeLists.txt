@@ -1,4 +1,4 @@
 heliest_add_test(test_estimator SOURCES test_dead_reckoning.cpp test_estimator.cpp test_estimator_nees.cpp)
 heliest_add_test(test_estimator_no_alloc SOURCES test_estimator_no_alloc.cpp)
-target_compile_definitions(test_estimator_no_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+heliest_no_alloc_test(test_estimator_no_alloc)
 heliest_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp test_integrity.cpp)

@@ -7,6 +7,7 @@
 
 #include "heliest/common/chi_square.hpp"
 
+namespace heliest::test {
 namespace {
 
 struct Row { double p; int k; double x; };
@@ -54,3 +55,4 @@ TEST(ChiSquare, DefaultGateTableMatchesQuantiles) {
   for (int k = 1; k <= 6; ++k) EXPECT_NEAR(heliest::chi_square_999[k], heliest::chi_square_quantile(0.999, k), 1e-9) << k;
 }
 }  // namespace
+}  // namespace heliest::test

@@ -10,6 +10,7 @@
 #include "heliest/math/kernels.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::kernels::f;
@@ -75,3 +76,4 @@ TEST(Kernels, ClosedFormsReallyFailNearZero) {
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -13,6 +13,7 @@
 #include "heliest/math/skew.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::test::Rng;
@@ -26,7 +27,7 @@ class QuaternionTest : public ::testing::Test {
   using M3 = heliest::Matrix3<Scalar>;
   static double tol() { return 20 * Tol<Scalar>::rel; }
   Rng rng{42};
-  Q random_q() { return Q::from_rotation_vector((rng.unit3() * rng.uniform(0, M_PI)).cast<Scalar>()); }
+  Q random_q() { return Q::from_rotation_vector((rng.unit3() * rng.uniform(0, heliest::pi)).cast<Scalar>()); }
 };
 TYPED_TEST_SUITE(QuaternionTest, heliest::test::Scalars, heliest::test::ScalarNames);
 
@@ -36,7 +37,7 @@ Eigen::Matrix3d active(const Eigen::Vector3d& k, double a) { return Eigen::Angle
 TYPED_TEST(QuaternionTest, RotationVectorGivesTransposeOfActiveRotation) {
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3d k = this->rng.unit3();
-    const double a = this->rng.uniform(0, M_PI);
+    const double a = this->rng.uniform(0, heliest::pi);
     const auto q = TestFixture::Q::from_rotation_vector((k * a).cast<TypeParam>());
     EXPECT_LT(heliest::test::rel_error(q.rotation_matrix(), active(k, a).transpose(), 1.0), this->tol());
     EXPECT_NEAR(q.norm(), 1.0, this->tol());
@@ -65,7 +66,7 @@ TYPED_TEST(QuaternionTest, MinusQIsTheSameAttitude) {
 }
 
 TYPED_TEST(QuaternionTest, RotationMatrixRoundTripIncludingNearPi) {
-  std::vector<double> angles = {0.0, 1e-9, 1e-4, 0.5, 2.0, 3.0, M_PI - 1e-6, M_PI - 1e-9, M_PI};
+  std::vector<double> angles = {0.0, 1e-9, 1e-4, 0.5, 2.0, 3.0, heliest::pi - 1e-6, heliest::pi - 1e-9, heliest::pi};
   for (double a : angles) {
     for (int i = 0; i < 20; ++i) {
       const Eigen::Vector3d k = this->rng.unit3();
@@ -82,8 +83,8 @@ TYPED_TEST(QuaternionTest, RotationMatrixRoundTripIncludingNearPi) {
 TYPED_TEST(QuaternionTest, EulerMatchesElementaryRotationsAndRoundTrips) {
   using E = heliest::Euler<TypeParam>;
   for (int i = 0; i < 500; ++i) {
-    const double phi = this->rng.uniform(-M_PI, M_PI), theta = this->rng.uniform(-1.5, 1.5),
-                 psi = this->rng.uniform(-M_PI, M_PI);
+    const double phi = this->rng.uniform(-heliest::pi, heliest::pi), theta = this->rng.uniform(-1.5, 1.5),
+                 psi = this->rng.uniform(-heliest::pi, heliest::pi);
     // Section 2: about x by phi, then y by theta, then z by psi: body-to-nav R = Rz Ry Rx.
     const Eigen::Matrix3d R = active(Eigen::Vector3d::UnitZ(), psi) * active(Eigen::Vector3d::UnitY(), theta) *
                               active(Eigen::Vector3d::UnitX(), phi);
@@ -92,14 +93,14 @@ TYPED_TEST(QuaternionTest, EulerMatchesElementaryRotationsAndRoundTrips) {
     EXPECT_LT(heliest::test::rel_error(q.body_to_nav(), R, 1.0), this->tol());
     const E back = heliest::euler_from_quaternion(q);
     const double t = heliest::test::is_float<TypeParam> ? 2e-5 : 1e-11;
-    EXPECT_NEAR(std::remainder(double(back.phi) - phi, 2 * M_PI), 0.0, t);
+    EXPECT_NEAR(std::remainder(double(back.phi) - phi, heliest::two_pi), 0.0, t);
     EXPECT_NEAR(double(back.theta), theta, t);
-    EXPECT_NEAR(std::remainder(double(back.psi) - psi, 2 * M_PI), 0.0, t);
+    EXPECT_NEAR(std::remainder(double(back.psi) - psi, heliest::two_pi), 0.0, t);
   }
 }
 
 TYPED_TEST(QuaternionTest, EulerAtGimbalLockKeepsTheRotation) {
-  for (double theta : {M_PI / 2, -M_PI / 2}) {
+  for (double theta : {heliest::pi / 2, -heliest::pi / 2}) {
     const heliest::Euler<TypeParam> e{TypeParam(0.3), TypeParam(theta), TypeParam(-1.1)};
     const auto q = heliest::quaternion_from_euler(e);
     const auto back = heliest::quaternion_from_euler(heliest::euler_from_quaternion(q));
@@ -155,8 +156,8 @@ TYPED_TEST(QuaternionTest, EulerJacobianMatchesFiniteDifferences) {
       const Eigen::Vector3d d = Eigen::Vector3d::Unit(j) * h;
       const auto ep = heliest::euler_from_quaternion(heliest::Quaternion<double>::from_rotation_vector(d) * q);
       const auto em = heliest::euler_from_quaternion(heliest::Quaternion<double>::from_rotation_vector(-d) * q);
-      numeric.col(j) << std::remainder(ep.phi - em.phi, 2 * M_PI), ep.theta - em.theta,
-          std::remainder(ep.psi - em.psi, 2 * M_PI);
+      numeric.col(j) << std::remainder(ep.phi - em.phi, heliest::two_pi), ep.theta - em.theta,
+          std::remainder(ep.psi - em.psi, heliest::two_pi);
       numeric.col(j) /= 2 * h;
     }
     const heliest::Euler<TypeParam> et{TypeParam(e.phi), TypeParam(e.theta), TypeParam(e.psi)};
@@ -168,10 +169,11 @@ TYPED_TEST(QuaternionTest, EulerJacobianMatchesFiniteDifferences) {
 TYPED_TEST(QuaternionTest, WrapPi) {
   for (double a : {0.0, 1.0, -1.0, 3.0, 4.0, -4.0, 7.0, -7.0, 100.0}) {
     const double w = double(heliest::wrap_pi(TypeParam(a)));
-    EXPECT_GE(w, -M_PI - 1e-6);
-    EXPECT_LT(w, M_PI + 1e-6);
-    EXPECT_NEAR(std::remainder(w - a, 2 * M_PI), 0.0, heliest::test::is_float<TypeParam> ? 1e-5 : 1e-12);
+    EXPECT_GE(w, -heliest::pi - 1e-6);
+    EXPECT_LT(w, heliest::pi + 1e-6);
+    EXPECT_NEAR(std::remainder(w - a, heliest::two_pi), 0.0, heliest::test::is_float<TypeParam> ? 1e-5 : 1e-12);
   }
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -1,12 +1,14 @@
 # Translational error-state filter (paper section 4, eqs. 1-7).
 heliest_add_test(translation_tests
   SOURCES steady_state_test.cpp propagation_test.cpp nees_test.cpp gate_and_input_test.cpp
+    test_properties_translation.cpp
   LABELS translation)
 
-# Its own executable: it replaces the global operator new and redefines eigen_assert.
+# Its own executable: it replaces the global operator new and counts Eigen's heap requests.
 heliest_add_test(translation_allocation_tests
   SOURCES allocation_test.cpp
   LABELS translation)
+heliest_no_alloc_test(translation_allocation_tests)
 
 if(HELIEST_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)

@@ -8,18 +8,18 @@
 #include <gtest/gtest.h>
 
 #include "heliest/translation/translation_filter.hpp"
-#include "translation_test_support.hpp"
+#include "support.hpp"
+#include "support/trajectory.hpp"
 
+namespace heliest::test {
 namespace {
 
-using heliest::Status;
-using heliest_test::Scalars;
 
 template <typename S>
 struct Fixture {
   using V3 = heliest::Vector3<S>;
   using M3 = heliest::Matrix3<S>;
-  static V3 hover() { return V3(S(0), S(0), S(-heliest_test::kGravity)); }
+  static V3 hover() { return V3(S(0), S(0), S(-heliest::g0)); }
   static M3 level() { return M3::Identity(); }
 };
 
@@ -225,3 +225,4 @@ TYPED_TEST(BadInput, NotInitialisedAndBadConfig) {
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -10,12 +10,12 @@
 
 #include "heliest/common/chi_square.hpp"
 #include "heliest/translation/translation_filter.hpp"
-#include "translation_test_support.hpp"
+#include "support.hpp"
+#include "support/trajectory.hpp"
 
+namespace heliest::test {
 namespace {
 
-using heliest::Status;
-using heliest_test::Scalars;
 using Vec6d = Eigen::Matrix<double, 6, 1>;
 using Mat6d = Eigen::Matrix<double, 6, 6>;
 
@@ -34,7 +34,7 @@ struct Truth {
 
 const Truth& truth() {
   static const Truth t = [] {
-    heliest_test::CoordinatedTurn traj;
+    CoordinatedTurn traj;
     Truth x;
     for (int k = 0; k <= kFixes * kImuPerFix; ++k) {
       const double tk = k * kImuDt;
@@ -88,7 +88,7 @@ Consistency monte_carlo(bool increments, bool fixed_gain) {
   const auto ss = heliest::steady_state_translation_discrete<double>(kSigmaQ * kSigmaQ, kSigmaGps * kSigmaGps,
                                                                      kImuPerFix * kImuDt);
   for (int run = 0; run < kRuns; ++run) {
-    heliest_test::Rng rng(0x5eed0000u + std::uint64_t(run));
+    Rng rng(0x5eed0000u + std::uint64_t(run));
     heliest::TranslationFilter<S> f(cfg);
     // Initial error drawn from the covariance the filter starts with (in fixed-gain mode the
     // steady state just after a fix, so that the first prior is the steady prior).
@@ -99,17 +99,17 @@ Consistency monte_carlo(bool increments, bool fixed_gain) {
     Vec6d n0;
     for (int i = 0; i < 6; ++i) n0(i) = rng.normal();
     const Vec6d e0 = L * n0;
-    EXPECT_EQ(f.initialise(heliest_test::cast3<S>(x.r[0] + e0.head<3>()), heliest_test::cast3<S>(x.u[0] + e0.tail<3>())),
+    EXPECT_EQ(f.initialise(cast3<S>(x.r[0] + e0.head<3>()), cast3<S>(x.u[0] + e0.tail<3>())),
               Status::ok);
     for (int fix = 0; fix < kFixes; ++fix) {
       for (int i = 1; i <= kImuPerFix; ++i) {
         const int k = fix * kImuPerFix + i;
-        const auto C = heliest_test::cast33<S>(x.C[k]);
+        const auto C = cast33<S>(x.C[k]);
         const Status s =
             increments
-                ? f.propagate_increment(heliest_test::cast3<S>(x.dv[k] + rng.normal3(kSigmaQ * std::sqrt(kImuDt))), C,
+                ? f.propagate_increment(cast3<S>(x.dv[k] + rng.normal3(kSigmaQ * std::sqrt(kImuDt))), C,
                                         S(kImuDt))
-                : f.propagate(heliest_test::cast3<S>(x.f[k] + rng.normal3(kSigmaQ / std::sqrt(kImuDt))), C, S(kImuDt));
+                : f.propagate(cast3<S>(x.f[k] + rng.normal3(kSigmaQ / std::sqrt(kImuDt))), C, S(kImuDt));
         EXPECT_EQ(s, Status::ok);
       }
       const int k = (fix + 1) * kImuPerFix;
@@ -119,7 +119,7 @@ Consistency monte_carlo(bool increments, bool fixed_gain) {
         return e;
       };
       c.prior[fix] += nees(error(), f.covariance().template cast<double>()) / kRuns;
-      const V3 z = heliest_test::cast3<S>(x.r[k] + rng.normal3(kSigmaGps));
+      const V3 z = cast3<S>(x.r[k] + rng.normal3(kSigmaGps));
       const auto r = f.update_gps(z);
       EXPECT_TRUE(r.accepted() || r.status == Status::rejected_by_gate);
       c.posterior[fix] += nees(error(), f.covariance().template cast<double>()) / kRuns;
@@ -163,3 +163,4 @@ TYPED_TEST(Nees, IncrementFilterIsConsistent) { check(monte_carlo<TypeParam>(tru
 TYPED_TEST(Nees, FixedGainMatchesSteadyState) { check(monte_carlo<TypeParam>(false, true), "fixed gain"); }
 
 }  // namespace
+}  // namespace heliest::test

@@ -10,13 +10,12 @@
 #include <gtest/gtest.h>
 
 #include "heliest/translation/translation_filter.hpp"
-#include "translation_test_support.hpp"
+#include "support.hpp"
+#include "support/trajectory.hpp"
 
+namespace heliest::test {
 namespace {
 
-using heliest::Status;
-using heliest_test::Scalars;
-using heliest_test::Trajectory;
 
 enum class Form { specific_force, increment };
 
@@ -31,16 +30,16 @@ template <typename S>
 RunError run(const Trajectory& traj, Form form, double dt, double t_end) {
   using V3 = heliest::Vector3<S>;
   heliest::TranslationFilter<S> f;
-  EXPECT_EQ(f.initialise(heliest_test::cast3<S>(traj.position(0)), heliest_test::cast3<S>(traj.velocity(0))),
+  EXPECT_EQ(f.initialise(cast3<S>(traj.position(0)), cast3<S>(traj.velocity(0))),
             Status::ok);
   RunError e;
   e.steps = int(std::lround(t_end / dt));
   for (int k = 1; k <= e.steps; ++k) {
     const double t0 = (k - 1) * dt, t1 = k * dt;
-    const auto C = heliest_test::cast33<S>(traj.attitude(t1));
+    const auto C = cast33<S>(traj.attitude(t1));
     const Status s = form == Form::specific_force
-                         ? f.propagate(heliest_test::cast3<S>(traj.specific_force(t1)), C, S(dt))
-                         : f.propagate_increment(heliest_test::cast3<S>(traj.delta_velocity(t0, t1)), C, S(dt));
+                         ? f.propagate(cast3<S>(traj.specific_force(t1)), C, S(dt))
+                         : f.propagate_increment(cast3<S>(traj.delta_velocity(t0, t1)), C, S(dt));
     EXPECT_EQ(s, Status::ok);
     const V3 r = f.position(), u = f.velocity();
     e.position = std::max(e.position, (r.template cast<double>() - traj.position(t1)).norm());
@@ -62,7 +61,7 @@ TYPED_TEST_SUITE(Propagation, Scalars);
 
 TYPED_TEST(Propagation, ConstantAccelerationWithTurningBodyIsExact) {
   using S = TypeParam;
-  heliest_test::ConstantAcceleration traj;
+  ConstantAcceleration traj;
   traj.rate = 0.4;  // the body turns, the NED acceleration stays constant
   const RunError e = run<S>(traj, Form::specific_force, 0.01, 10.0);
   // Trapezoidal acceleration is exact for a constant (indeed linear) NED acceleration.
@@ -72,7 +71,7 @@ TYPED_TEST(Propagation, ConstantAccelerationWithTurningBodyIsExact) {
 
 TYPED_TEST(Propagation, ConstantAccelerationIncrementsAreExact) {
   using S = TypeParam;
-  heliest_test::ConstantAcceleration traj;  // constant attitude: the increment is exactly C^T (a - g) dt
+  ConstantAcceleration traj;  // constant attitude: the increment is exactly C^T (a - g) dt
   const RunError e = run<S>(traj, Form::increment, 0.01, 10.0);
   EXPECT_LT(e.position, rounding_bound<S>(e));
   EXPECT_LT(e.velocity, rounding_bound<S>(e));
@@ -96,16 +95,16 @@ void check_second_order(const Trajectory& traj, Form form, double dt, double t_e
 }
 
 TYPED_TEST(Propagation, CoordinatedTurnSpecificForceIsSecondOrder) {
-  check_second_order<TypeParam>(heliest_test::CoordinatedTurn{}, Form::specific_force, 0.02, 30.0,
+  check_second_order<TypeParam>(CoordinatedTurn{}, Form::specific_force, 0.02, 30.0,
                                 "turn, specific force");
 }
 
 TYPED_TEST(Propagation, CoordinatedTurnIncrementsAreSecondOrder) {
-  check_second_order<TypeParam>(heliest_test::CoordinatedTurn{}, Form::increment, 0.02, 30.0, "turn, increments");
+  check_second_order<TypeParam>(CoordinatedTurn{}, Form::increment, 0.02, 30.0, "turn, increments");
 }
 
 TYPED_TEST(Propagation, RotatingConstantAccelerationIncrementsAreSecondOrder) {
-  heliest_test::ConstantAcceleration traj;
+  ConstantAcceleration traj;
   traj.rate = 0.8;  // the mean-rotation approximation of the increment is what errs here
   check_second_order<TypeParam>(traj, Form::increment, 0.02, 10.0, "rotating body, increments");
 }
@@ -114,10 +113,11 @@ TYPED_TEST(Propagation, CoordinatedTurnAt100HzIsCentimetreExact) {
   using S = TypeParam;
   // The C-MIGITS rate: over a minute of turning the dead-reckoned error stays far below GPS noise.
   for (const Form form : {Form::specific_force, Form::increment}) {
-    const RunError e = run<S>(heliest_test::CoordinatedTurn{}, form, 0.01, 60.0);
+    const RunError e = run<S>(CoordinatedTurn{}, form, 0.01, 60.0);
     EXPECT_LT(e.position, 0.01);
     EXPECT_LT(e.velocity, 1e-3);
   }
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -12,12 +12,12 @@
 
 #include "heliest/translation/steady_state.hpp"
 #include "heliest/translation/translation_filter.hpp"
-#include "translation_test_support.hpp"
+#include "support.hpp"
+#include "support/trajectory.hpp"
 
+namespace heliest::test {
 namespace {
 
-using heliest::Status;
-using heliest_test::Scalars;
 
 /// Continuous Riccati equation of eq. 5 with a position measurement, in double:
 /// Pdot = F P + P F^T + G Q G^T - P H^T R_c^-1 H P, F = [[0, 1], [0, 0]], G = [0; 1], H = [1 0].
@@ -107,7 +107,7 @@ ConvergedGain filter_gain(double Q, double sigma2, double T) {
   heliest::TranslationFilter<S> f(cfg);
   using V3 = heliest::Vector3<S>;
   EXPECT_EQ(f.initialise(V3::Zero()), Status::ok);
-  const V3 hover(S(0), S(0), S(-heliest_test::kGravity));
+  const V3 hover(S(0), S(0), S(-heliest::g0));
   ConvergedGain g{Eigen::Vector2d::Zero(), Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()};
   const int steps = int(200.0 / wn_T(Q, sigma2, T)) + 200;
   for (int i = 0; i < steps; ++i) {
@@ -224,3 +224,4 @@ TYPED_TEST(SteadyState, DiscreteCovarianceTendsToEq6) {
 }
 
 }  // namespace
+}  // namespace heliest::test

@@ -26,6 +26,7 @@
 #include "heliest/common/update_result.hpp"
 #include "heliest/math/euler.hpp"
 #include "heliest/math/quaternion.hpp"
+#include "heliest/math/spd_solve.hpp"
 
 namespace heliest {
 
@@ -166,8 +167,9 @@ class AttitudeFilter {
       ++counter.gated;
       return r;
     }
-    // K = P H^T S^-1 (eq. 14), computed as (S^-1 H P)^T since S and P are symmetric.
-    const Eigen::Matrix<Scalar, 6, M> K = llt.solve(PHt.transpose()).transpose();
+    // K = P H^T S^-1 (eq. 14), computed as (S^-1 H P)^T since S and P are symmetric, column by
+    // column (solve_columns: no blocked solver, no allocator in firmware).
+    const Eigen::Matrix<Scalar, 6, M> K = solve_columns(llt, Eigen::Matrix<Scalar, M, 6>(PHt.transpose())).transpose();
     const Vector6<Scalar> dx = K * residual;  // eq. 16
     // Joseph form (stable and symmetric, unlike eq. 15 in finite precision).
     const Mat6 IKH = Mat6::Identity() - K * H;

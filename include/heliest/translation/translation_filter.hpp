@@ -36,6 +36,7 @@
 #include "heliest/common/finite.hpp"
 #include "heliest/common/status.hpp"
 #include "heliest/common/update_result.hpp"
+#include "heliest/math/spd_solve.hpp"
 #include "heliest/math/types.hpp"
 #include "heliest/translation/steady_state.hpp"
 #include "heliest/translation/translation_filter_config.hpp"
@@ -185,7 +186,8 @@ class TranslationFilter {
     if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
     r.nis = r.innovation.dot(llt.solve(r.innovation));
     if (gated(r)) return r;
-    const Eigen::Matrix<Scalar, 6, 3> K = llt.solve(Pg.template topRows<3>()).transpose();
+    // K = Pg H^T S^-1 = (S^-1 H Pg)^T, column by column (solve_columns: no blocked solver).
+    const Eigen::Matrix<Scalar, 6, 3> K = solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template topRows<3>())).transpose();
     Mat6 P = Phi * joseph(Pg, K, R) * Phi.transpose() + Q;
     P = (P + P.transpose()) / Scalar(2);
     return commit(r, Phi * (K * r.innovation), P);

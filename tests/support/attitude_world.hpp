@@ -7,12 +7,13 @@
 
 #include "heliest/math/euler.hpp"
 #include "heliest/math/skew.hpp"
-#include "support.hpp"
+#include "heliest/common/constants.hpp"
+#include "support/rng.hpp"
 
 namespace heliest::test {
 
 struct AttitudeWorld {
-  double sigma_r = 0.009 * M_PI / 180, sigma_w = 0.0005012 * M_PI / 180;
+  double sigma_r = 0.009 * heliest::deg, sigma_w = 0.0005012 * heliest::deg;
   double sigma_sensor = 0.01;
   Rng rng;
   double t = 0;

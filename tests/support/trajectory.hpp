@@ -1,68 +1,40 @@
 #pragma once
-// Test support for the translational filter: a seeded RNG, analytic trajectories with exact attitude,
-// and quadrature of the delta-velocity increments. All oracles are in double, independent of heliest.
+// Analytic flight truth: NED position, velocity and acceleration in closed form with the exact body
+// attitude, what a perfect strapdown accelerometer measures and accumulates, and the quadrature that
+// integrates it. Built from Eigen's angle-axis in double, independent of heliest's own code.
 
 #include <cmath>
-#include <cstdint>
-#include <limits>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
-namespace heliest_test {
+#include "heliest/common/constants.hpp"
+
+namespace heliest::test {
 
 using Vec3d = Eigen::Vector3d;
 using Mat3d = Eigen::Matrix3d;
 
-using Scalars = ::testing::Types<float, double>;
+/// Gravity in NED, m/s^2.
+inline Vec3d gravity_ned() { return Vec3d(0.0, 0.0, heliest::g0); }
 
-/// xoshiro256** seeded by splitmix64, normals by Box-Muller: reproducible on every platform.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) {
-    for (auto& s : s_) {
-      seed += 0x9e3779b97f4a7c15ULL;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      s = z ^ (z >> 31);
-    }
+/// The integral of an Eigen-vector-valued f over [t0, t1]: 5-point Gauss-Legendre on `panels` equal panels (exact for
+/// polynomials of degree 9 per panel; far below any filter effect for the smooth truths here).
+template <typename F>
+auto gauss_legendre(double t0, double t1, int panels, const F& f) {
+  static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                              0.9061798459386640};
+  static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                              0.2369268850561891};
+  using R = decltype(f(t0));
+  const double h = (t1 - t0) / panels;
+  R sum = R::Zero();
+  for (int p = 0; p < panels; ++p) {
+    const double c = t0 + (p + 0.5) * h;
+    for (int i = 0; i < 5; ++i) sum += 0.5 * h * w[i] * f(c + 0.5 * h * x[i]);
   }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9, t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  double uniform() { return double(next() >> 11) * 0x1.0p-53; }  ///< [0, 1)
-  double normal() {
-    if (have_spare_) {
-      have_spare_ = false;
-      return spare_;
-    }
-    double u1 = uniform();
-    while (u1 <= 0.0) u1 = uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * 3.14159265358979323846 * uniform();
-    spare_ = r * std::sin(a);
-    have_spare_ = true;
-    return r * std::cos(a);
-  }
-  Vec3d normal3(double sigma) { return Vec3d(normal(), normal(), normal()) * sigma; }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t s_[4];
-  double spare_ = 0.0;
-  bool have_spare_ = false;
-};
-
-inline constexpr double kGravity = 9.80665;
-inline const Vec3d kGravityNed(0.0, 0.0, kGravity);
+  return sum;
+}
 
 /// R = Rz(psi) Ry(theta) Rx(phi), body to NED, built from Eigen's angle-axis (not heliest's code).
 inline Mat3d body_to_ned(double phi, double theta, double psi) {
@@ -79,23 +51,12 @@ struct Trajectory {
   virtual Vec3d acceleration(double t) const = 0;
   virtual Mat3d attitude(double t) const = 0;  ///< body to NED
   /// What a perfect accelerometer measures: f_b = R^T (a - g_n).
-  Vec3d specific_force(double t) const { return attitude(t).transpose() * (acceleration(t) - kGravityNed); }
+  Vec3d specific_force(double t) const { return attitude(t).transpose() * (acceleration(t) - gravity_ned()); }
   /// What a perfect strapdown accelerometer accumulates over [t0, t1]: the integral of f_b(t), each
   /// sample in the body axes of its instant. 5-point Gauss-Legendre over 4 panels (error far below
   /// any filter effect).
   Vec3d delta_velocity(double t0, double t1) const {
-    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                                0.9061798459386640};
-    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
-                                0.2369268850561891};
-    Vec3d dv = Vec3d::Zero();
-    const int panels = 4;
-    const double h = (t1 - t0) / panels;
-    for (int p = 0; p < panels; ++p) {
-      const double c = t0 + (p + 0.5) * h;
-      for (int i = 0; i < 5; ++i) dv += 0.5 * h * w[i] * specific_force(c + 0.5 * h * x[i]);
-    }
-    return dv;
+    return gauss_legendre(t0, t1, 4, [this](double t) { return specific_force(t); });
   }
 };
 
@@ -128,7 +89,7 @@ struct CoordinatedTurn : Trajectory {
                  climb * climb_rate * climb_rate * std::sin(climb_rate * t));
   }
   Mat3d attitude(double t) const override {
-    const double phi = std::atan(V * omega / kGravity) + 0.1 * std::sin(1.3 * t);
+    const double phi = std::atan(V * omega / heliest::g0) + 0.1 * std::sin(1.3 * t);
     const double theta = 0.05 + 0.08 * std::sin(0.7 * t);
     return body_to_ned(phi, theta, omega * t);
   }
@@ -143,4 +104,5 @@ Eigen::Matrix<Scalar, 3, 3> cast33(const Mat3d& m) {
   return m.cast<Scalar>();
 }
 
-}  // namespace heliest_test
+
+}  // namespace heliest::test

@@ -1,0 +1,28 @@
+#pragma once
+// heliest::solve_columns: X = S^-1 B for a small fixed-size symmetric positive-definite S given as its
+// Cholesky factorisation, one column of B at a time.
+//
+// Eigen's LLT::solve with a matrix right-hand side goes through its general blocked triangular solver
+// (triangular_solve_matrix), whose workspace may come from the heap (aligned_malloc): code that links
+// malloc into a firmware image even where it is never reached. A fixed-size vector right-hand side
+// takes Eigen's unrolled small-vector path instead, so solving column by column keeps every innovation
+// system of the filters (1x1, 2x2, 3x3) free of the allocator. The arithmetic is the same forward and
+// back substitution per column that the blocked solver performs.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace heliest {
+
+template <typename Scalar, int M, int N>
+Eigen::Matrix<Scalar, M, N> solve_columns(const Eigen::LLT<Eigen::Matrix<Scalar, M, M>>& llt,
+                                          const Eigen::Matrix<Scalar, M, N>& B) {
+  Eigen::Matrix<Scalar, M, N> X;
+  for (int j = 0; j < N; ++j) {
+    const Eigen::Matrix<Scalar, M, 1> b = B.col(j);
+    X.col(j) = llt.solve(b);
+  }
+  return X;
+}
+
+}  // namespace heliest

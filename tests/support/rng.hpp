@@ -1,0 +1,30 @@
+#pragma once
+// The tests' random numbers: the simulator's xoshiro256** (heliest_sim::Rng, seeded through
+// splitmix64, Box-Muller normals), the project's one RNG, with the vector draws tests need on top.
+// Seeded streams are the same on every platform and standard library, so a failing seed reproduces.
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "heliest_sim/rng.hpp"
+
+namespace heliest::test {
+
+/// The one engine. Where the simulator's RNG lives is this line's business only: when it moves,
+/// change the include above and this alias, nothing else.
+using RngEngine = ::heliest_sim::Rng;
+
+class Rng : public RngEngine {
+ public:
+  explicit Rng(std::uint64_t seed, std::uint64_t stream = 0) : RngEngine(seed, stream) {}
+  using RngEngine::uniform;
+  /// Uniform in (a, b).
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  Eigen::Vector3d normal3() { return {normal(), normal(), normal()}; }
+  Eigen::Vector3d normal3(double sigma) { return sigma * normal3(); }
+  /// A direction uniform on the unit sphere.
+  Eigen::Vector3d unit3() { return normal3().normalized(); }
+};
+
+}  // namespace heliest::test
