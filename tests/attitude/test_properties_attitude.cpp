@@ -13,12 +13,11 @@
 #include <functional>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 
 #include "heliest/attitude/attitude_filter.hpp"
 #include "support.hpp"
+#include "support/linalg.hpp"
 #include "support/edge_cases.hpp"
 
 namespace heliest::test {
@@ -117,7 +116,7 @@ void check_update(Kind kind, const Eigen::Vector3d& rotation_vector, Rng& rng, c
   Eigen::MatrixXd Hfull = Eigen::MatrixXd::Zero(m, 6);
   Hfull.leftCols(3) = H;
   const Eigen::MatrixXd Sd = Hfull * P * Hfull.transpose() + Eigen::MatrixXd::Identity(m, m) * sigma * sigma;
-  const Vec6d dx = P * Hfull.transpose() * Sd.fullPivLu().solve(z);
+  const Vec6d dx = P * Hfull.transpose() * solve_ld(Sd, z).cast<double>();
   const Eigen::Vector3d dtheta = f.quaternion().small_angle_from(q0).template cast<double>();
   const Eigen::Vector3d db = f.bias().template cast<double>();
   const double scale = dx.cwiseAbs().maxCoeff();
@@ -160,8 +159,7 @@ TYPED_TEST(AttitudeProperties, CovarianceStaysSymmetricPositiveDefiniteAtEdgeRat
       const auto& P = f.covariance();
       ASSERT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), S(0)) << c.name << " step " << k;
       if (k % 100 == 0) {
-        const Eigen::SelfAdjointEigenSolver<Mat6d> eig(P.template cast<double>());
-        ASSERT_GT(eig.eigenvalues().minCoeff(), 0.0) << c.name << " step " << k;
+        ASSERT_TRUE(positive_definite(P)) << c.name << " step " << k;
       }
     }
   }

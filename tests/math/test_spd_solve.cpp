@@ -1,5 +1,5 @@
 // solve_columns (math/spd_solve.hpp), the filters' gain solve for their 1x1, 2x2 and 3x3 innovation
-// systems: against an independent solve (full-pivoting LU in long double) and against the result of
+// systems: against an independent solve (Gaussian elimination in long double) and against the result of
 // Eigen's blocked matrix solve it replaces (LLT::solve with a matrix right-hand side), in float and
 // double, on well- and badly-conditioned SPD matrices.
 
@@ -9,11 +9,11 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
-#include <Eigen/QR>
+#include <Eigen/Geometry>
 
 #include "heliest/math/spd_solve.hpp"
 #include "support.hpp"
+#include "support/linalg.hpp"
 
 namespace heliest::test {
 namespace {
@@ -25,12 +25,11 @@ TYPED_TEST_SUITE(SpdSolve, Scalars, ScalarNames);
 template <typename S, int M>
 void check(Rng& rng, double condition) {
   using MatM = Eigen::Matrix<S, M, M>;
-  using MatL = Eigen::Matrix<long double, M, M>;
-  // S = U diag(lambda) U^T with eigenvalues spread over `condition`, U orthogonal (QR of a normal draw).
-  Eigen::Matrix<double, M, M> G;
-  for (int i = 0; i < M; ++i)
-    for (int j = 0; j < M; ++j) G(i, j) = rng.normal();
-  const Eigen::Matrix<double, M, M> U = Eigen::HouseholderQR<Eigen::Matrix<double, M, M>>(G).householderQ();
+  // S = U diag(lambda) U^T with eigenvalues spread over `condition`, U a random rotation (for 2x2 the
+  // top-left block of one about z).
+  const Eigen::Vector3d axis = M == 3 ? rng.unit3() : Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix<double, M, M> U =
+      Eigen::AngleAxisd(rng.uniform(0, two_pi), axis).toRotationMatrix().template topLeftCorner<M, M>();
   Eigen::Matrix<double, M, 1> lambda;
   for (int i = 0; i < M; ++i) lambda(i) = std::pow(condition, M == 1 ? 0.0 : double(i) / (M - 1)) * 1e-2;
   MatM Sm = (U * lambda.asDiagonal() * U.transpose()).template cast<S>();
@@ -41,9 +40,8 @@ void check(Rng& rng, double condition) {
   const Eigen::LLT<MatM> llt(Sm);
   ASSERT_EQ(llt.info(), Eigen::Success);
   const Eigen::Matrix<S, M, 6> X = solve_columns(llt, B);
-  // Oracle: the exact solution of the rounded system, by LU in long double.
-  const Eigen::Matrix<long double, M, 6> Xl = MatL(Sm.template cast<long double>()).fullPivLu().solve(
-      Eigen::Matrix<long double, M, 6>(B.template cast<long double>()));
+  // Oracle: the exact solution of the rounded system, by elimination in long double.
+  const Eigen::Matrix<long double, M, 6> Xl = solve_ld(Sm, B);
   const double eps = std::numeric_limits<S>::epsilon();
   const double err = double((X.template cast<long double>() - Xl).cwiseAbs().maxCoeff() / Xl.cwiseAbs().maxCoeff());
   EXPECT_LT(err, 8 * eps * condition) << M << "x" << M << ", condition " << condition;
@@ -53,7 +51,7 @@ void check(Rng& rng, double condition) {
   EXPECT_LT(diff, 8 * eps * condition) << M << "x" << M << ", condition " << condition;
 }
 
-TYPED_TEST(SpdSolve, MatchesLongDoubleLuAndTheBlockedSolve) {
+TYPED_TEST(SpdSolve, MatchesLongDoubleEliminationAndTheBlockedSolve) {
   Rng rng(31);
   for (double condition : {1.0, 10.0, 1e3, 1e5})
     for (int trial = 0; trial < 20; ++trial) {

@@ -1,6 +1,6 @@
 // Typed property suite, translational filter (float and double):
-//  - the GPS update against the Kalman update computed in double from the prior (H = [I 0] applied
-//    by hand, S inverted by LU): the innovation covariance, the correction and the posterior;
+//  - the GPS update against the Kalman update computed from the prior (H = [I 0] applied by hand, S
+//    solved by elimination in long double): the innovation covariance, the correction, the posterior;
 //  - the late-fix update (update_gps_delayed) against its definition: the same fix fused on time and
 //    the filter then propagated over the delay (a second filter, the same inputs);
 //  - the covariance stays symmetric positive definite over a long run with updates.
@@ -10,11 +10,10 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 
 #include "heliest/translation/translation_filter.hpp"
 #include "support.hpp"
+#include "support/linalg.hpp"
 #include "support/trajectory.hpp"
 
 namespace heliest::test {
@@ -51,17 +50,18 @@ TYPED_TEST(TranslationProperties, GpsUpdateIsTheKalmanUpdate) {
     const Mat6d P0s = f.covariance().template cast<double>();  // the prior as the filter holds it
     const auto r = f.update_gps(z.cast<S>(), S(sigma));
     ASSERT_EQ(r.status, Status::ok);
-    // Oracle, in double: H = [I 0], S = H P H^T + R, K = P H^T S^-1 (LU), Joseph posterior.
+    // Oracle: H = [I 0], S = H P H^T + R, K = P H^T S^-1 (elimination, long double), Joseph posterior.
     Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
     H.leftCols<3>().setIdentity();
     const Eigen::Matrix3d R = Eigen::Matrix3d::Identity() * sigma * sigma;
     const Eigen::Matrix3d Sd = H * P0s * H.transpose() + R;
-    const Eigen::Matrix<double, 6, 3> K = P0s * H.transpose() * Sd.fullPivLu().inverse();
+    const Eigen::Matrix<double, 6, 3> K =
+        solve_ld(Sd, Eigen::Matrix<double, 3, 6>(H * P0s)).transpose().cast<double>();  // S, P symmetric
     const Eigen::Vector3d innovation = z - r0.cast<S>().template cast<double>();
     const Vec6d dx = K * innovation;
     const Mat6d IKH = Mat6d::Identity() - K * H, P1 = IKH * P0s * IKH.transpose() + K * R * K.transpose();
     EXPECT_LT(rel_error(r.S, Sd, 1e-3), tol);
-    EXPECT_NEAR(double(r.nis), innovation.dot(Sd.fullPivLu().solve(innovation)), tol * std::max(1.0, double(r.nis)));
+    EXPECT_NEAR(double(r.nis), innovation.dot(solve_ld(Sd, innovation).cast<double>()), tol * std::max(1.0, double(r.nis)));
     EXPECT_LT(rel_error(V3(f.position()), (r0.cast<S>().template cast<double>() + dx.head<3>()).eval(), 1.0), tol);
     EXPECT_LT(rel_error(V3(f.velocity()), (u0.cast<S>().template cast<double>() + dx.tail<3>()).eval(), 1.0), tol);
     EXPECT_LT(rel_error(f.covariance(), P1, 1e-3), 10 * tol);
@@ -118,8 +118,7 @@ TYPED_TEST(TranslationProperties, CovarianceStaysSymmetricPositiveDefinite) {
     if (k % 250 == 0 || k == 20000) {
       const auto& P = f.covariance();
       ASSERT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), S(0)) << "step " << k;
-      const Eigen::SelfAdjointEigenSolver<Mat6d> eig(P.template cast<double>());
-      ASSERT_GT(eig.eigenvalues().minCoeff(), 0.0) << "step " << k;
+      ASSERT_TRUE(positive_definite(P)) << "step " << k;
     }
   }
 }

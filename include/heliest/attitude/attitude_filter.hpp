@@ -157,7 +157,7 @@ class AttitudeFilter {
     if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
     const Eigen::Matrix<Scalar, 6, M> PHt = P_ * H.transpose();
     r.S = H * PHt + R;
-    r.S = (r.S + r.S.transpose()) / Scalar(2);
+    r.S = symmetric_part(r.S);
     const Eigen::LLT<MatM> llt(r.S);
     if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation, counter);
     const VecM Sinv_z = llt.solve(residual);
@@ -174,7 +174,7 @@ class AttitudeFilter {
     // Joseph form (stable and symmetric, unlike eq. 15 in finite precision).
     const Mat6 IKH = Mat6::Identity() - K * H;
     Mat6 P = IKH * P_ * IKH.transpose() + K * R * K.transpose();
-    P = (P + P.transpose()) / Scalar(2);
+    P = symmetric_part(P);
     const Quat q = (Quat::from_rotation_vector(dx.template head<3>()) * q_).normalized().canonical();  // eq. 16
     const Vec3 b = b_ + dx.template tail<3>();
     if (!is_finite(P) || !is_finite(q.coeffs()) || !is_finite(b)) return invalid(r, Status::non_finite_input, counter);

@@ -1,6 +1,9 @@
 #pragma once
-// heliest::solve_columns: X = S^-1 B for a small fixed-size symmetric positive-definite S given as its
-// Cholesky factorisation, one column of B at a time.
+// Small fixed-size symmetric positive-definite matrices of the filters: their gain solve and their
+// symmetrisation.
+//
+// heliest::solve_columns: X = S^-1 B for S given as its Cholesky factorisation, one column of B at
+// a time.
 //
 // Eigen's LLT::solve with a matrix right-hand side goes through its general blocked triangular solver
 // (triangular_solve_matrix), whose workspace may come from the heap (aligned_malloc): code that links
@@ -23,6 +26,16 @@ Eigen::Matrix<Scalar, M, N> solve_columns(const Eigen::LLT<Eigen::Matrix<Scalar,
     X.col(j) = llt.solve(b);
   }
   return X;
+}
+
+/// (A + A^T) / 2 into a new matrix. Written in place, `P = (P + P.transpose()) / 2` reads entries
+/// of P that the same assignment has already overwritten (Eigen evaluates it without a temporary),
+/// so the result is not exactly symmetric; this form is.
+template <typename Derived>
+typename Derived::PlainObject symmetric_part(const Eigen::MatrixBase<Derived>& A) {
+  using Scalar = typename Derived::Scalar;
+  typename Derived::PlainObject S = (A + A.transpose()) / Scalar(2);
+  return S;
 }
 
 }  // namespace heliest

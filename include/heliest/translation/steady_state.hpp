@@ -17,6 +17,7 @@
 #include <Eigen/LU>  // fixed-size 2x2 inverse
 
 #include "heliest/common/status.hpp"
+#include "heliest/math/spd_solve.hpp"
 
 namespace heliest {
 
@@ -113,7 +114,7 @@ DiscreteSteadyState<Scalar> steady_state_translation_discrete(Scalar Q, Scalar s
   M2 IKH = I;
   IKH.col(0) -= s.K;
   s.P_posterior = IKH * X * IKH.transpose() + s.K * sigma2 * s.K.transpose();
-  s.P_posterior = (s.P_posterior + s.P_posterior.transpose()) / Scalar(2);
+  s.P_posterior = symmetric_part(s.P_posterior);
   return s;
 }
 

@@ -130,7 +130,7 @@ class TranslationFilter {
     const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
     const Mat3 R = Mat3::Identity() * (s * s);
     r.S = P_.template topLeftCorner<3, 3>() + R;  // H P H^T + R with H = [I 0]
-    r.S = (r.S + r.S.transpose()) / Scalar(2);
+    r.S = symmetric_part(r.S);
     const Eigen::LLT<Mat3> llt(r.S);
     if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
     r.nis = r.innovation.dot(llt.solve(r.innovation));
@@ -178,7 +178,7 @@ class TranslationFilter {
     Q << I * (q * tau * tau * tau / Scalar(3)), I * (q * tau * tau / Scalar(2)), I * (q * tau * tau / Scalar(2)),
         I * (q * tau);
     Mat6 Pg = Phi_inv * (P_ - Q) * Phi_inv.transpose();
-    Pg = (Pg + Pg.transpose()) / Scalar(2);
+    Pg = symmetric_part(Pg);
     const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
     const Mat3 R = I * (s * s);
     r.S = Pg.template topLeftCorner<3, 3>() + R;
@@ -189,7 +189,7 @@ class TranslationFilter {
     // K = Pg H^T S^-1 = (S^-1 H Pg)^T, column by column (solve_columns: no blocked solver).
     const Eigen::Matrix<Scalar, 6, 3> K = solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template topRows<3>())).transpose();
     Mat6 P = Phi * joseph(Pg, K, R) * Phi.transpose() + Q;
-    P = (P + P.transpose()) / Scalar(2);
+    P = symmetric_part(P);
     return commit(r, Phi * (K * r.innovation), P);
   }
 
