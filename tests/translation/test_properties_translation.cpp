@@ -71,7 +71,7 @@ TYPED_TEST(TranslationProperties, GpsUpdateIsTheKalmanUpdate) {
 TYPED_TEST(TranslationProperties, LateFixEqualsOnTimeFixThenPropagation) {
   using S = TypeParam;
   using V3 = Vector3<S>;
-  const double tol = is_float<S> ? 5e-4 : 1e-9;
+  const double tol = is_float<S> ? 2e-5 : 1e-9;
   Rng rng(22);
   const ConstantAcceleration traj;
   for (int trial = 0; trial < 20; ++trial) {
