@@ -7,7 +7,8 @@
 //    through eigen_assert when EIGEN_RUNTIME_NO_MALLOC is defined and malloc is disallowed, but
 //    NDEBUG (every Release build) compiles eigen_assert out. eigen_malloc_check.hpp, force-included
 //    first in every source of a no-allocation executable (heliest_no_alloc_test() in
-//    tests/support/CMakeLists.txt), defines EIGEN_RUNTIME_NO_MALLOC and an eigen_assert that counts.
+//    tests/support/CMakeLists.txt), defines EIGEN_RUNTIME_NO_MALLOC and an eigen_assert whose heap
+//    check counts.
 //
 // Usage: `const AllocationCount count; { const AllocationWindow no_heap; ...code... }` then
 // `EXPECT_EQ(count.result().total(), 0)`: the window makes Eigen's allocator count as well.
@@ -18,7 +19,7 @@ namespace heliest::test {
 
 /// Calls of the global operator new / new[] since the program started.
 long operator_new_calls() noexcept;
-/// Failed Eigen assertions (with malloc disallowed: Eigen heap requests) since the program started.
+/// Eigen heap requests made while malloc was disallowed (an AllocationWindow), since the start.
 long eigen_assert_failures() noexcept;
 
 /// Forbids Eigen's allocator while alive (its requests then count as eigen_assert failures).
