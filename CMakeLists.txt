@@ -38,7 +38,9 @@ target_compile_features(heliest INTERFACE cxx_std_17)
 
 # --- flags for the project's own targets only (consumers get none of these) ---------------
 add_library(heliest_project_flags INTERFACE)
-target_compile_options(heliest_project_flags INTERFACE -Wall -Wextra -Wpedantic -Werror)
+target_compile_options(heliest_project_flags INTERFACE -Wall -Wextra -Wpedantic -Werror
+  # clang's -Wpedantic: GoogleTest's TYPED_TEST_SUITE(Name, Types) leaves its variadic part empty.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-gnu-zero-variadic-macro-arguments>)
 if(HELIEST_SANITIZE)
   # GCC 12 with the sanitizers' instrumentation reports maybe-uninitialized inside the standard
   # library (std::function in <regex>) where nothing is: kept as a warning, not an error, there

@@ -142,7 +142,7 @@ TYPED_TEST(AttitudeProperties, CovarianceStaysSymmetricPositiveDefiniteAtEdgeRat
   using S = TypeParam;
   const double dt = 0.01;
   AttitudeFilterConfig<S> cfg;
-  cfg.max_rate = S(400);  // every edge theta = |w| dt up to pi at 100 Hz
+  cfg.max_rate_norm = S(400);  // every edge theta = |w| dt up to pi at 100 Hz
   Rng rng(42);
   for (const EdgeCase& c : angle_edge_cases<S>()) {
     AttitudeFilter<S> f(cfg);

@@ -19,7 +19,7 @@ void Step(benchmark::State& state) {
   heliest::ImuSample<S> imu;
   imu.dt = S(0.01);
   imu.delta_theta = heliest::Vector3<S>(S(1e-3), S(-2e-3), S(5e-4));
-  imu.delta_velocity = heliest::Vector3<S>(S(0.001), S(0.0), S(-9.80665 * 0.01));
+  imu.delta_velocity = heliest::Vector3<S>(S(0.001), S(0.0), S(-heliest::g0 * 0.01));
   for (auto _ : state) {
     t += 10000;
     imu.time_us = t;

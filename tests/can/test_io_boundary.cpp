@@ -266,7 +266,8 @@ TEST(EstimateCsv, OneSchemaWithUnitsAndRowsThatParseBack) {
   Estimate<double> e;
   e.time_us = 4000000123;
   e.mode = EstimatorMode::navigating;
-  e.flags = flag_gps_timeout | flag_attitude_reset;
+  e.flags_now = flag_gps_timeout;
+  e.flags_latched = flag_attitude_reset;
   e.euler = {0.1, -0.2, 3.0};
   e.position << 1.25, -2.5, 1e-7;
   e.velocity << 0.5, 0.25, -0.125;
@@ -280,7 +281,8 @@ TEST(EstimateCsv, OneSchemaWithUnitsAndRowsThatParseBack) {
   ASSERT_EQ(f.size(), names.size());
   EXPECT_EQ(f[0], "4000.000123");  // printed from the integer microseconds
   EXPECT_EQ(f[1], "2");
-  EXPECT_EQ(f.back(), std::to_string(flag_gps_timeout | flag_attitude_reset));
+  EXPECT_EQ(f[f.size() - 2], std::to_string(flag_gps_timeout));
+  EXPECT_EQ(f.back(), std::to_string(flag_attitude_reset));
   auto col = [&](const char* name) {
     for (std::size_t i = 0; i < names.size(); ++i)
       if (names[i] == name) return std::strtod(f[i].c_str(), nullptr);

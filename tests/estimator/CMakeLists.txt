@@ -5,3 +5,5 @@ heliest_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp test_in
 # The Estimator's parts, each on its own (one small translation unit each).
 heliest_add_test(test_estimator_parts SOURCES test_estimator_parts.cpp test_divergence_monitor.cpp
                  test_estimator_clock.cpp)
+# The clock test reads the 3500 the I/O boundary builds (src/io/system_status.hpp, header-only).
+target_include_directories(test_estimator_parts PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -44,9 +44,9 @@ struct FlightResult {
 template <typename S>
 EstimatorConfig<S> fault_config() {
   EstimatorConfig<S> cfg;
-  cfg.translation.gravity = S(kGravity);
+  cfg.translation.gravity = S(heliest::g0);
   cfg.attitude.initial_sigma_attitude = S(0.01);
-  cfg.attitude.initial_sigma_bias = S(0.1 * M_PI / 180);
+  cfg.attitude.initial_sigma_bias = S(0.1 * heliest::pi / 180);
   cfg.translation.initial_sigma_position = S(0.1);
   cfg.translation.initial_sigma_velocity = S(0.1);
   return cfg;

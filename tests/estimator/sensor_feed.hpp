@@ -5,14 +5,14 @@
 #include <cstdint>
 
 #include "heliest/estimator/samples.hpp"
-#include "trajectory.hpp"
+#include "flight.hpp"
 
 namespace heliest::test {
 
 struct SensorFeed {
-  Trajectory tr;
+  Flight tr;
   Rng rng;
-  double sigma_r = 0.009 * M_PI / 180, sigma_w = 0.0005012 * M_PI / 180;  // gyro
+  double sigma_r = 0.009 * heliest::pi / 180, sigma_w = 0.0005012 * heliest::pi / 180;  // gyro
   double sigma_q = 0.05;       // accelerometer velocity random walk, m/s/sqrt(s)
   double sigma_att = 0.01;     // inclinometers and compass, rad
   double sigma_gps = 0.07;     // m

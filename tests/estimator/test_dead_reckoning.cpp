@@ -6,16 +6,17 @@
 #include "heliest/estimator/dead_reckoning.hpp"
 #include "heliest/translation/translation_filter.hpp"
 #include "support.hpp"
-#include "trajectory.hpp"
+#include "flight.hpp"
 
+namespace heliest::test {
 namespace {
 
-using heliest::test::Trajectory;
+using heliest::test::Flight;
 
 template <typename S>
-std::pair<double, double> run(const Trajectory& tr, double T, double dt) {
+std::pair<double, double> run(const Flight& tr, double T, double dt) {
   heliest::TranslationFilterConfig<S> cfg;
-  cfg.gravity = S(heliest::test::kGravity);
+  cfg.gravity = S(heliest::g0);
   heliest::DeadReckoning<S> dr(cfg);
   EXPECT_EQ(dr.initialise(tr.attitude(0).cast<S>(), tr.position(0).cast<S>(), tr.velocity(0).cast<S>()),
             heliest::Status::ok);
@@ -35,7 +36,7 @@ class DeadReckoningTest : public ::testing::Test {};
 TYPED_TEST_SUITE(DeadReckoningTest, heliest::test::Scalars, heliest::test::ScalarNames);
 
 TYPED_TEST(DeadReckoningTest, ConstantAccelerationIsExact) {
-  Trajectory tr;
+  Flight tr;
   tr.V = 0, tr.Om = 0, tr.climb = 0, tr.roll_amp = 0, tr.pitch_amp = 0, tr.roll0 = 0.1, tr.yaw0 = 0.4;
   tr.a0 = Eigen::Vector3d(0.5, -0.3, 0.1);
   const auto [pos, att] = run<TypeParam>(tr, 60.0, 0.01);
@@ -47,7 +48,7 @@ TYPED_TEST(DeadReckoningTest, ConstantAccelerationIsExact) {
 TEST(DeadReckoningTest, CoordinatedTurnWithRollingAndPitchingConvergesAtSecondOrder) {
   // 20 m/s turn at 0.1 rad/s, climbing, with roll and pitch oscillating: position error after 60 s
   // (1.2 km flown) from integration alone, and its decrease with the step.
-  Trajectory tr;
+  Flight tr;
   const auto [p1, a1] = run<double>(tr, 60.0, 0.02);
   const auto [p2, a2] = run<double>(tr, 60.0, 0.01);
   std::printf("dead reckoning, 60 s turn: position error %.3g m (dt 0.02), %.3g m (dt 0.01); attitude %.3g, %.3g rad\n",
@@ -58,7 +59,7 @@ TEST(DeadReckoningTest, CoordinatedTurnWithRollingAndPitchingConvergesAtSecondOr
 }
 
 TEST(DeadReckoningTest, FloatTurnStaysClose) {
-  Trajectory tr;
+  Flight tr;
   const auto [p, a] = run<float>(tr, 60.0, 0.01);
   EXPECT_LT(p, 1.0);
   EXPECT_LT(a, 1e-3);
@@ -70,10 +71,10 @@ TEST(DeadReckoningTest, NeedsNoTranslationFilter) {
   heliest::TranslationFilterConfig<double> cfg;
   cfg.sigma_gps = -1;
   EXPECT_EQ(heliest::TranslationFilter<double>(cfg).config_status(), heliest::Status::bad_noise);
-  Trajectory tr;
+  Flight tr;
   tr.V = 0, tr.Om = 0, tr.climb = 0, tr.roll_amp = 0, tr.pitch_amp = 0;
   tr.a0 = Eigen::Vector3d(0.2, 0, 0);
-  cfg.gravity = heliest::test::kGravity;
+  cfg.gravity = heliest::g0;
   heliest::DeadReckoning<double> dr(cfg);
   ASSERT_EQ(dr.initialise(tr.attitude(0), tr.position(0), tr.velocity(0)), heliest::Status::ok);
   for (int k = 1; k <= 100; ++k) {
@@ -90,3 +91,4 @@ TEST(DeadReckoningTest, NeedsNoTranslationFilter) {
 }
 
 }  // namespace
+}  // namespace heliest::test

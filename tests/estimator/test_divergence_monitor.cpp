@@ -37,26 +37,38 @@ TEST(DivergenceMonitor, IsTheMeanOfTheLastWindowSamples) {
 TEST(DivergenceMonitor, FalseAlarmRateOnConsistentInputIsTheChiSquareTail) {
   // Consistent NIS per dof of 1 dof (compass): squares of standard normals. The mean of 40 is
   // chi2_40 / 40 exactly, so P(mean > L) = P(chi2_40 > 40 L). Measured at L = 2 (3600 samples
-  // expected) against that tail, within 10 %. Overlapping windows make the samples above a level
-  // come in clumps (one excursion lasts several samples), so at L = 2.5 (10 expected, in two or
-  // three excursions) only an upper bound, 4 times the tail, is checked; at the limit 3 the tail
-  // is 6.4e-10, so none is expected in 2e7 samples.
+  // expected) against that tail, within 4 standard deviations of the count. Overlapping windows make
+  // the samples above a level come in clumps (one excursion lasts several samples), so that
+  // deviation is the compound-Poisson one measured from the run lengths, not sqrt(count). At
+  // L = 2.5 (10 expected, in two or three excursions) only an upper bound, 4 times the tail, is
+  // checked; at the limit 3 the tail is 6.4e-10, so none is expected in 2e7 samples.
   Rng rng(20261215);
   const long n = 20000000;
   DivergenceMonitor<double> m(1e300, 40);  // never alarms: the average is read
   for (int i = 0; i < 40; ++i) m.observe(1, std::pow(rng.normal(), 2));  // a window of real samples
   long above2 = 0, above25 = 0, above3 = 0;
+  // The samples above 2 come in excursions (runs) of correlated samples: as a compound Poisson
+  // count, the variance of the total is the sum of the squared run lengths.
+  double run = 0, sum_run_sq = 0;
   for (long i = 0; i < n; ++i) {
     m.observe(1, std::pow(rng.normal(), 2));
     const double a = m.average(1);
     above2 += a > 2, above25 += a > 2.5, above3 += a > 3;
+    if (a > 2) {
+      ++run;
+    } else if (run > 0) {
+      sum_run_sq += run * run;
+      run = 0;
+    }
   }
+  sum_run_sq += run * run;
+  const double sd2 = std::sqrt(sum_run_sq) / double(n);
   const double p2 = 1 - chi_square_cdf(80, 40), p25 = 1 - chi_square_cdf(100, 40), p3 = 1 - chi_square_cdf(120, 40);
   std::printf("NIS monitor, 1 dof, window 40, %ld consistent samples: above 2: %.3g (chi-square %.3g), above 2.5: %.3g "
               "(%.3g), above 3: %ld (%.2g per sample)\n",
               n, double(above2) / n, p2, double(above25) / n, p25, above3, p3);
   EXPECT_NEAR(p3, 6.4e-10, 0.1e-10);  // the documented figure
-  EXPECT_NEAR(double(above2) / n, p2, 0.1 * p2);
+  EXPECT_NEAR(double(above2) / n, p2, 4 * sd2) << "standard deviation of the fraction " << sd2;
   EXPECT_LT(double(above25) / n, 4 * p25);
   EXPECT_LE(above3, 2);
 }
@@ -66,7 +78,7 @@ TEST(DivergenceMonitor, AnHourOfConsistentFlightReopensNothing) {
   // at 6.4e-10 per compass sample a re-opening would be a 2e-5 event.
   SensorFeed feed(77, Eigen::Vector3d(2e-4, -1e-4, 3e-4));
   EstimatorConfig<double> cfg;
-  cfg.translation.gravity = kGravity;
+  cfg.translation.gravity = heliest::g0;
   Estimator<double> est(cfg);
   est.initialise(feed.tr.attitude(0), feed.tr.position(0), feed.tr.velocity(0));
   const int n = 360000;

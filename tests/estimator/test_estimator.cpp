@@ -8,6 +8,7 @@
 #include "sensor_feed.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::Status;
@@ -16,7 +17,7 @@ using Est = heliest::Estimator<double>;
 
 heliest::EstimatorConfig<double> config() {
   heliest::EstimatorConfig<double> c;
-  c.translation.gravity = heliest::test::kGravity;
+  c.translation.gravity = heliest::g0;
   return c;
 }
 
@@ -238,3 +239,4 @@ TEST(Estimator, ReportsEachSensorsNis) {
   }
 }
 }  // namespace
+}  // namespace heliest::test

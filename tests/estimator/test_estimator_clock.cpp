@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "heliest/can/estimator_status.hpp"
+#include "io/system_status.hpp"  // Estimate -> 3500 (header-only part of the I/O boundary)
 #include "heliest/estimator/estimator.hpp"
 #include "sensor_feed.hpp"
 #include "support.hpp"
@@ -15,12 +15,12 @@ namespace {
 
 EstimatorConfig<double> config() {
   EstimatorConfig<double> c;
-  c.translation.gravity = kGravity;
+  c.translation.gravity = heliest::g0;
   return c;
 }
 
 bool ins_valid(const Estimate<double>& e) {
-  return (can::system_status(e, can::TimeTag{}).validity & can::kValidInsMeasurement) != 0;
+  return (io::system_status(e).validity & can::kValidInsMeasurement) != 0;
 }
 
 TEST(EstimatorClock, AnImuThatStopsMidFlightTimesOutWithinTheTimeout) {

@@ -9,6 +9,7 @@
 #include "sensor_feed.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using heliest::test::SensorFeed;
@@ -20,8 +21,8 @@ struct Nees {
 
 template <typename S>
 Nees monte_carlo(int runs, double seconds, heliest::EstimatorConfig<S> cfg) {
-  const double sigma_b0 = 0.1 * M_PI / 180, s_att0 = 0.01, s_pos0 = 0.1, s_vel0 = 0.1;
-  cfg.translation.gravity = S(heliest::test::kGravity);
+  const double sigma_b0 = 0.1 * heliest::pi / 180, s_att0 = 0.01, s_pos0 = 0.1, s_vel0 = 0.1;
+  cfg.translation.gravity = S(heliest::g0);
   cfg.attitude.initial_sigma_attitude = S(s_att0);
   cfg.attitude.initial_sigma_bias = S(sigma_b0);
   cfg.translation.initial_sigma_position = S(s_pos0);
@@ -71,7 +72,7 @@ TEST(EstimatorConsistency, BothFiltersNeesInsideChiSquareBounds) {
   const double lo = heliest::chi_square_quantile(0.025, 6 * runs) / runs;
   const double hi = heliest::chi_square_quantile(0.975, 6 * runs) / runs;
   std::printf("ANEES attitude %.3f, translation %.3f in [%.3f, %.3f]; RMS attitude %.4f deg, position %.4f m, velocity %.4f m/s\n",
-              n.attitude, n.translation, lo, hi, n.rms_attitude * 180 / M_PI, n.rms_position, n.rms_velocity);
+              n.attitude, n.translation, lo, hi, n.rms_attitude * 180 / heliest::pi, n.rms_position, n.rms_velocity);
   EXPECT_GT(n.attitude, lo);
   EXPECT_LT(n.attitude, hi);
   EXPECT_GT(n.translation, lo);
@@ -79,3 +80,4 @@ TEST(EstimatorConsistency, BothFiltersNeesInsideChiSquareBounds) {
 }
 
 }  // namespace
+}  // namespace heliest::test

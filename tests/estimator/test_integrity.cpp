@@ -11,6 +11,7 @@
 #include "heliest/estimator/integrity.hpp"
 #include "support.hpp"
 
+namespace heliest::test {
 namespace {
 
 using namespace heliest;
@@ -84,3 +85,4 @@ TYPED_TEST(Integrity, EveryCorruptionIsFoundAndRepaired) {
 }
 
 }  // namespace
+}  // namespace heliest::test

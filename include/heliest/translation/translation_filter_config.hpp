@@ -16,7 +16,7 @@ struct TranslationFilterConfig {
   Scalar sigma_gps = Scalar(0.07);  ///< m
 
   // Gravity in the navigation frame, g_n = [0, 0, +gravity] (NED: down is positive).
-  Scalar gravity = Scalar(9.80665);  ///< m/s^2
+  Scalar gravity = Scalar(g0);  ///< m/s^2, standard gravity (constants.hpp)
 
   // Innovation gate on the GPS NIS: chi-square, 3 degrees of freedom, 99.9 %. <= 0 accepts everything.
   Scalar gate_gps = Scalar(chi_square_999[3]);

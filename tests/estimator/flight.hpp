@@ -1,18 +1,19 @@
 #pragma once
-// Analytic flight trajectories for estimator tests: position, velocity and acceleration in NED and
-// Euler angles with their rates, all in closed form; body rates and specific force follow exactly,
-// and IMU increments are their integrals by 5-point Gauss-Legendre quadrature.
+// An analytic flight for the estimator tests: position, velocity and acceleration in NED and Euler
+// angles with their rates, all in closed form; body rates and specific force follow exactly, and IMU
+// increments are their integrals by the support library's Gauss-Legendre quadrature (one panel).
+// The translation tests' truths (support/trajectory.hpp) fly other shapes through the same
+// quadrature and gravity.
 
 #include <cmath>
 
 #include "heliest/math/euler.hpp"
 #include "support.hpp"
+#include "support/trajectory.hpp"
 
 namespace heliest::test {
 
-constexpr double kGravity = 9.80665;
-
-struct Trajectory {
+struct Flight {
   // A turn at speed V and turn rate Om, climbing at climb m/s, with rolling and pitching about a bank.
   // Om = 0 and V = 0 give the constant-acceleration case through a0.
   double V = 20.0, Om = 0.1, climb = 0.5;
@@ -44,23 +45,14 @@ struct Trajectory {
   }
   /// Specific force in body axes: f_b = C(q) (a_n - g_n).
   Eigen::Vector3d specific_force(double t) const {
-    return attitude(t).rotation_matrix() * (acceleration(t) - Eigen::Vector3d(0, 0, kGravity));
+    return attitude(t).rotation_matrix() * (acceleration(t) - gravity_ned());
   }
 
-  template <typename F>
-  static Eigen::Vector3d integrate(const F& f, double t0, double t1) {
-    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
-    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
-                                0.2369268850561891};
-    Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 5; ++i) s += w[i] * f(0.5 * (t0 + t1) + 0.5 * (t1 - t0) * x[i]);
-    return 0.5 * (t1 - t0) * s;
-  }
   Eigen::Vector3d delta_theta(double t0, double t1) const {
-    return integrate([this](double t) { return rate(t); }, t0, t1);
+    return gauss_legendre(t0, t1, 1, [this](double t) { return rate(t); });
   }
   Eigen::Vector3d delta_velocity(double t0, double t1) const {
-    return integrate([this](double t) { return specific_force(t); }, t0, t1);
+    return gauss_legendre(t0, t1, 1, [this](double t) { return specific_force(t); });
   }
 };
 
