@@ -116,7 +116,7 @@ TEST_F(HeliestRun, TheEstimateFollowsTheSyntheticTruth) {
   const Result r = run(kRun + " --log " + capture() + " --out " + kDir + "est_truth.csv");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto v = last_row(slurp(kDir + "est_truth.csv"));
-  ASSERT_EQ(v.size(), 34U);  // time[s], then the estimate CSV schema's 33 columns
+  ASSERT_EQ(v.size(), 35U);  // time[s], then the estimate CSV schema's 34 columns
   const double t = v[0];
   EXPECT_NEAR(t, 102.99, 1e-9);
   EXPECT_NEAR(v[2], 0, 0.02);                 // roll
