@@ -40,6 +40,7 @@ endif()
 # The Monte Carlo of the paper's scenario (the accuracy and consistency tables of docs/results.md).
 add_executable(heliest-results app/heliest_results.cpp)
 target_link_libraries(heliest-results PRIVATE heliest::sim CLI11::CLI11 heliest_project_flags)
+target_include_directories(heliest-results PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/cli.hpp, header-only
 install(TARGETS heliest-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Real-time factor of the paper's scenario (Google Benchmark), when available.

@@ -17,6 +17,7 @@
 #include "heliest_sim/cli.hpp"
 #include "heliest_sim/monte_carlo.hpp"
 #include "heliest_sim/parse.hpp"
+#include "io/cli.hpp"  // the one command-line parse step of the programs
 
 using namespace heliest_sim;
 
@@ -140,15 +141,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", json, "summaries, settings and seeds as JSON")->type_name("FILE")->group(mc);
   app.add_option("--runs-csv", csv, "every run's figures as CSV")->type_name("FILE")->group(mc);
   add_scenario_options(app, scenario, /*scenario_only=*/true);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "heliest-results: " << e.what() << "\n(run heliest-results --help for the options)\n";
-    return 2;
-  }
+  if (const auto exit_status = heliest::io::parse_command_line(app, argc, argv)) return *exit_status;
   c.seeds = static_cast<int>(seeds);
   c.threads = static_cast<unsigned>(threads);
   c.scenario = scenario.scenario;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "support/text.hpp"
 
 namespace {
 
@@ -64,14 +65,6 @@ std::vector<std::string> lines_of(const std::string& text) {
   return v;
 }
 
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> v;
-  std::string c;
-  std::istringstream in(line);
-  while (std::getline(in, c, ',')) v.push_back(c);
-  if (!line.empty() && line.back() == ',') v.push_back("");
-  return v;
-}
 
 // Integer fields (mode, flags, and numbers printed without a point or exponent) must match
 // exactly; other numbers within 1e-9 + 1e-6 |reference| (%.9g prints 9 digits; the margin is for
@@ -183,11 +176,11 @@ TEST_P(Replay, TheCheckedInCaptureGivesTheReferenceOutput) {
   EXPECT_EQ(got[0], want[0]);
   int mismatches = 0;
   for (std::size_t i = 1; i < want.size() && mismatches < 10; ++i) {
-    const auto g = fields_of(got[i]), w = fields_of(want[i]);
+    const auto g = heliest::test::split_fields(got[i]), w = heliest::test::split_fields(want[i]);
     ASSERT_EQ(g.size(), w.size()) << "row " << i;
     for (std::size_t k = 0; k < w.size(); ++k)
       if (!field_matches(g[k], w[k])) {
-        ADD_FAILURE() << "row " << i << " column " << fields_of(want[0])[k] << ": " << g[k] << ", reference " << w[k];
+        ADD_FAILURE() << "row " << i << " column " << heliest::test::split_fields(want[0])[k] << ": " << g[k] << ", reference " << w[k];
         ++mismatches;
       }
   }

@@ -22,6 +22,7 @@
 #include "io/nav_solution.hpp"
 #include "io/origin.hpp"
 #include "support.hpp"
+#include "support/text.hpp"
 
 namespace heliest::test {
 namespace {
@@ -241,20 +242,12 @@ TEST(NavSolution, TheEstimateGoesOutAsWgs84AndComesBackThroughTheCodec) {
   EXPECT_NEAR(nav.heading, 3.0, 1e-8);
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> v;
-  std::string c;
-  std::istringstream in(line);
-  while (std::getline(in, c, ',')) v.push_back(c);
-  if (!line.empty() && line.back() == ',') v.push_back("");
-  return v;
-}
 
 TEST(EstimateCsv, OneSchemaWithUnitsAndRowsThatParseBack) {
   std::string header = io::estimate_csv_header();
   ASSERT_EQ(header.back(), '\n');
   header.pop_back();
-  const auto names = split(header);
+  const auto names = heliest::test::split_fields(header);
   ASSERT_EQ(names.size(), 35U);
   EXPECT_EQ(names[0], "time[s]");
   for (const std::string& n : names) {  // every column has a unit, but the integer codes and q1..q4
@@ -277,7 +270,7 @@ TEST(EstimateCsv, OneSchemaWithUnitsAndRowsThatParseBack) {
   std::string row = io::estimate_csv_row(e);
   ASSERT_EQ(row.back(), '\n');
   row.pop_back();
-  const auto f = split(row);
+  const auto f = heliest::test::split_fields(row);
   ASSERT_EQ(f.size(), names.size());
   EXPECT_EQ(f[0], "4000.000123");  // printed from the integer microseconds
   EXPECT_EQ(f[1], "2");

@@ -1,4 +1,5 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(heliest-attitude-demo main.cpp)
 target_link_libraries(heliest-attitude-demo PRIVATE heliest::heliest CLI11::CLI11 heliest_project_flags)
+target_include_directories(heliest-attitude-demo PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/cli.hpp, header-only
 install(TARGETS heliest-attitude-demo)

@@ -15,6 +15,7 @@
 
 #include "heliest_sim/parse.hpp"
 #include "heliest_sim/rng.hpp"
+#include "io/cli.hpp"  // the one command-line parse step of the programs
 
 namespace {
 
@@ -65,15 +66,7 @@ int main(int argc, char** argv) {
          },
          "random seed (default 1)")
       ->type_name("N");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "heliest-attitude-demo: " << e.what() << "\n(run heliest-attitude-demo --help for the options)\n";
-    return 2;
-  }
+  if (const auto exit_status = heliest::io::parse_command_line(app, argc, argv)) return *exit_status;
 
   const double dt = 0.01, sr = 0.009 * kDeg, sw = 0.0005012 * kDeg, sigma = 0.01;
   heliest_sim::Rng rng(seed);
