@@ -158,7 +158,11 @@ TYPED_TEST(Faults, PersistentGpsFaultFailsAndRecovers) {
   EXPECT_LE(recovered_at, 41.05);       // two consistent fixes (40, 41)
   EXPECT_EQ(e.gps.failures, 1u);
   EXPECT_EQ(e.gps.recoveries, 1u);
-  EXPECT_EQ(e.gps.gated + e.gps.isolated, 20u + 2u);  // 20 offset fixes + the 2 consistent probes
+  // 20 offset fixes + the 2 consistent probes; the 38 clean fixes may each be gated at the 99.9 %
+  // gate with probability 1e-3 (0.04 expected, two or more 7e-4): up to 1 more is consistent. (The
+  // count is not the same on every compiler: clang's -O1 build gates one clean fix, GCC's -O3 none.)
+  EXPECT_GE(e.gps.gated + e.gps.isolated, 20u + 2u);
+  EXPECT_LE(e.gps.gated + e.gps.isolated, 20u + 2u + 1u);
   EXPECT_EQ(e.gps.isolated, 2u);
   EXPECT_FALSE(e.gps.failed);
 }
