@@ -31,8 +31,6 @@ heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s) {
   return c;
 }
 
-heliest::TimeUs to_microseconds(double t) { return heliest::from_seconds(t); }
-
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb) {
   const Euler e = euler_from_quaternion(q_nb);
   return heliest::quaternion_from_euler(e).canonical();
@@ -68,8 +66,8 @@ void EstimatorObserver::on_sample(const SensorSample& sample) {
   heliest::TimeUs now = 0;  // the simulation time the sample arrives at: the loop's clock
   std::visit([&](const auto& v) {
     using T = std::decay_t<decltype(v)>;
-    const heliest::TimeUs us = to_microseconds(v.t_valid);
-    now = to_microseconds(v.t_arrival);
+    const heliest::TimeUs us = heliest::from_seconds(v.t_valid);
+    now = heliest::from_seconds(v.t_arrival);
     if constexpr (std::is_same_v<T, ImuSample>) {
       heliest::ImuSample<double> s;
       s.time_us = us;

@@ -71,7 +71,7 @@ class EstimatorInput {
       have_imu_ = true;
       last_imu_us_ = t;
       ImuSample<Scalar> s;
-      s.time_us = static_cast<decltype(s.time_us)>(t);
+      s.time_us = t;
       // 0 (the configured period) until an interval is known.
       s.dt = seconds<Scalar>(interval > 0 && 2 * interval <= 3 * imu_period_us_ ? interval : imu_period_us_);
       s.delta_theta = Vector3<Scalar>(Scalar(x->delta_theta[0]), Scalar(x->delta_theta[1]), Scalar(x->delta_theta[2]));
@@ -82,7 +82,7 @@ class EstimatorInput {
     }
     if (const auto* x = std::get_if<can::Inclinometers>(&m)) {
       InclinometerSample<Scalar> s;
-      s.time_us = static_cast<decltype(s.time_us)>(t);
+      s.time_us = t;
       s.roll = Scalar(x->roll);
       s.pitch = Scalar(x->pitch);
       est.push(s);
@@ -90,7 +90,7 @@ class EstimatorInput {
     }
     if (const auto* x = std::get_if<can::CompassYaw>(&m)) {
       CompassSample<Scalar> s;
-      s.time_us = static_cast<decltype(s.time_us)>(t);
+      s.time_us = t;
       s.yaw = Scalar(x->yaw);
       est.push(s);
       return InputKind::kCompass;
@@ -101,7 +101,7 @@ class EstimatorInput {
       if (!frame_) frame_.emplace(g);
       const Ned n = frame_->to_ned(g);
       GpsSample<Scalar> s;
-      s.time_us = static_cast<decltype(s.time_us)>(t);
+      s.time_us = t;
       s.position = Vector3<Scalar>(Scalar(n.north), Scalar(n.east), Scalar(n.down));
       est.push(s);
       return InputKind::kGps;

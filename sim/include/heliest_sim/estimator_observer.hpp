@@ -20,9 +20,6 @@ namespace heliest_sim {
 // still needs positive noise).
 heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s);
 
-// Simulator seconds to the estimator's integer microseconds.
-heliest::TimeUs to_microseconds(double t);
-
 // JPL quaternion (navigation to body, q4 scalar) of a simulator attitude.
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb);
 
