@@ -16,10 +16,11 @@
 
 #include "heliest_sim/cli.hpp"
 #include "heliest_sim/monte_carlo.hpp"
-#include "heliest_sim/parse.hpp"
+#include "heliest_support/parse.hpp"
 #include "io/cli.hpp"  // the one command-line parse step of the programs
 
 using namespace heliest_sim;
+using heliest_support::parse_finite;
 
 namespace {
 

@@ -7,11 +7,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "heliest_sim/parse.hpp"
+#include "heliest_support/parse.hpp"
 #include "io/origin.hpp"
 
 namespace heliest_sim {
 namespace {
+
+using heliest_support::parse_finite;
+using heliest_support::parse_u64;
+using heliest_support::parse_vec3;
 
 // How one option's value is applied: false with a message naming the option when malformed.
 using Apply = bool (*)(const std::string& key, const std::string& value, CliOptions& o, std::string& err);

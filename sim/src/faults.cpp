@@ -6,11 +6,15 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "heliest_sim/parse.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/parse.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest_sim {
 namespace {
+
+using heliest_support::parse_finite;
+using heliest_support::parse_vec3;
+using heliest_support::Rng;
 
 constexpr double kDeg = heliest::deg;
 

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <istream>
 #include <ostream>
-#include "heliest_sim/parse.hpp"  // the one number parser
+#include "heliest_support/parse.hpp"  // the one number parser
 
 namespace heliest::io {
 namespace {
@@ -127,7 +127,7 @@ bool SensorCsvReader::parse_row(const std::string& line, can::AnyMessage& out, s
   auto number = [&](int c, double& v) {
     used[static_cast<std::size_t>(c)] = true;
     const std::string& s = cell(c);
-    if (!heliest_sim::parse_finite(s, v)) {
+    if (!heliest_support::parse_finite(s, v)) {
       why = std::string(kNames[c]) + (s.empty() ? " is empty" : " is not a finite number: '" + s + "'");
       return false;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Number checks for the programs' CLI11 options (heliest-run, heliest-can, heliest-soak): the one
-// number parser (heliest_sim/parse.hpp, as heliest-sim's options use) and messages that say what is wrong ("'fast' is
+// number parser (heliest_support/parse.hpp, as heliest-sim's options use) and messages that say what is wrong ("'fast' is
 // not a number", "must be > 0") instead of CLI11's numeric-range text.
 #include <CLI/CLI.hpp>
 
@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "heliest_sim/parse.hpp"
+#include "heliest_support/parse.hpp"
 
 namespace heliest::io {
 
@@ -17,7 +17,7 @@ inline CLI::Validator number_in(double lo, double hi, bool strict_lo = false, co
   return CLI::Validator(
       [=](std::string& s) -> std::string {
         double x = 0;
-        if (!heliest_sim::parse_finite(s, x)) return "'" + s + "' is not a number";
+        if (!heliest_support::parse_finite(s, x)) return "'" + s + "' is not a number";
         if (strict_lo ? !(x > lo) : !(x >= lo)) return what.empty() ? "'" + s + "' is too small" : what;
         if (!(x <= hi)) return what.empty() ? "'" + s + "' is too large" : what;
         return std::string();

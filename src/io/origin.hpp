@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "heliest_sim/parse.hpp"  // the one number parser
+#include "heliest_support/parse.hpp"  // the one number parser
 
 namespace heliest::io {
 
@@ -16,7 +16,7 @@ inline constexpr const char* kOriginHelp = "LAT,LON,ALT in degrees and metres";
 // {latitude deg, longitude deg, altitude m}, or nothing when v is not such a triple.
 inline std::optional<std::array<double, 3>> parse_origin_deg(const std::string& v) {
   Eigen::Vector3d g;
-  if (!heliest_sim::parse_vec3(v, g) || !(std::abs(g.x()) <= 90) || !(std::abs(g.y()) <= 180)) return std::nullopt;
+  if (!heliest_support::parse_vec3(v, g) || !(std::abs(g.x()) <= 90) || !(std::abs(g.y()) <= 180)) return std::nullopt;
   return std::array<double, 3>{g.x(), g.y(), g.z()};
 }
 

@@ -7,7 +7,7 @@
 
 #include "can/candump_log.hpp"
 #include "heliest/can/codec.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace {
 
@@ -15,8 +15,8 @@ using namespace heliest;
 
 // A capture-like mix: 100 Hz increments dominate, the other sensors and the status are rarer.
 std::vector<can::Frame> frame_mix(std::size_t n) {
-  heliest_sim::Rng rng(1);
-  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-1, 1); };
+  heliest_support::Rng rng(1);
+  const auto u = [&](heliest_support::Rng& g) { return g.uniform(-1, 1); };
   std::vector<can::Frame> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     const can::TimeTag tt{static_cast<std::int64_t>(i) << 36};

@@ -8,7 +8,7 @@
 #include "can/candump_log.hpp"
 #include "can/capture.hpp"
 #include "heliest/can/codec.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::io {
 namespace {
@@ -160,7 +160,7 @@ TEST(CandumpLog, WriterMatchesCandumpsLineFormat) {
 }
 
 TEST(CandumpLog, RandomFramesRoundTripThroughWriterAndReader) {
-  heliest_sim::Rng rng(42);
+  heliest_support::Rng rng(42);
   const int fd_lens[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
   std::vector<LogRecord> written;
   std::ostringstream out;

@@ -7,7 +7,7 @@
 
 #include "heliest/can/codec.hpp"
 #include "wire_oracle.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::can {
 namespace {
@@ -81,7 +81,7 @@ TEST(CanCodec, TimeTagWordsAreSentInTheOrder2143) {
 }
 
 TEST(CanCodec, EveryEncodedFrameHasZeroSumHeaderAndData) {
-  heliest_sim::Rng rng(7);
+  heliest_support::Rng rng(7);
   for (const auto& facts : all_messages()) {
     // Random data through decode gives a message of that type; re-encoding must re-checksum.
     Frame in = build_frame(facts.can_id, facts.message_id, kFlagReady,
@@ -105,7 +105,7 @@ TEST(CanCodec, EveryEncodedFrameHasZeroSumHeaderAndData) {
 // Every bit pattern of every field is a legal value, so random data words are random messages over
 // the full range of each field. decode then encode must give back every byte.
 TEST(CanCodec, RandomRawFieldsRoundTripExactlyForEveryMessage) {
-  heliest_sim::Rng rng(20240611);
+  heliest_support::Rng rng(20240611);
   for (const auto& facts : all_messages()) {
     for (int trial = 0; trial < 2000; ++trial) {
       const std::uint16_t flags = static_cast<std::uint16_t>(rng()) & ~kFlagInvalidData;
@@ -130,8 +130,8 @@ TEST(CanCodec, RandomRawFieldsRoundTripExactlyForEveryMessage) {
 // Value-level round trip: a uniformly drawn value comes back within half an LSB.
 template <class M, class Field>
 void check_values(Field field, double lo, double hi, double lsb, const char* what) {
-  heliest_sim::Rng rng(99);
-  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(lo, hi); };
+  heliest_support::Rng rng(99);
+  const auto u = [&](heliest_support::Rng& g) { return g.uniform(lo, hi); };
   double worst = 0;
   for (int i = 0; i < 20000; ++i) {
     M m;
@@ -164,8 +164,8 @@ TEST(CanCodec, ValuesRoundTripWithinHalfAnLsbOverEachFieldsRange) {
 }
 
 TEST(CanCodec, TimeTagSecondsRoundTripWithinHalfAnLsb) {
-  heliest_sim::Rng rng(5);
-  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-1048576.0, 1048576.0); };
+  heliest_support::Rng rng(5);
+  const auto u = [&](heliest_support::Rng& g) { return g.uniform(-1048576.0, 1048576.0); };
   for (int i = 0; i < 20000; ++i) {
     const double s = (i % 2) ? u(rng) : u(rng) * 1e-6;  // large and small tags
     const auto t = TimeTag::from_seconds(s);
@@ -253,7 +253,7 @@ class CanCodecErrors : public ::testing::Test {
 };
 
 TEST_F(CanCodecErrors, EachKindIsNamed) {
-  heliest_sim::Rng rng(3);
+  heliest_support::Rng rng(3);
   const auto data16 = test::random_words(rng, 16);
   Frame f = valid();
   f.fd = false;
@@ -317,7 +317,7 @@ TEST_F(CanCodecErrors, EverySingleBitFlipInTheMessageIsRejected) {
 
 TEST_F(CanCodecErrors, CountsTallyAMixedStreamPerKind) {
   // A stream with known numbers of each fault; the counts must match what was injected.
-  heliest_sim::Rng rng(11);
+  heliest_support::Rng rng(11);
   ErrorCounts counts;
   int expected_ok = 0, expected_sync = 0, expected_data = 0, expected_len = 0;
   for (int i = 0; i < 1000; ++i) {
@@ -340,7 +340,7 @@ TEST_F(CanCodecErrors, CountsTallyAMixedStreamPerKind) {
 TEST_F(CanCodecErrors, RandomGarbageNeverDecodesAsOkUnlessWellFormed) {
   // Random bytes with a random length: the decoder must not crash (ASan/UBSan builds check
   // memory), and whatever it accepts must satisfy the checksum rule by the oracle's arithmetic.
-  heliest_sim::Rng rng(13);
+  heliest_support::Rng rng(13);
   for (int i = 0; i < 100000; ++i) {
     Frame f;
     f.fd = rng() & 1;

@@ -13,7 +13,7 @@
 
 #include "heliest/can/codec.hpp"
 #include "wire_oracle.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::can {
 namespace {
@@ -169,7 +169,7 @@ TEST(CanDbc, ListsExactlyTheCodecsMessagesAsCanFdFrames) {
 
 TEST(CanDbc, SignalsDecodeTheSameValuesAsTheCodec) {
   const auto dbc = parse_dbc(kDbc);
-  heliest_sim::Rng rng(1999);
+  heliest_support::Rng rng(1999);
   int compared = 0;
   for (const auto& facts : test::all_messages()) {
     const DbcMessage& dm = dbc.at(facts.can_id);

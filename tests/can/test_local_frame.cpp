@@ -6,7 +6,7 @@
 
 #include "can/local_frame.hpp"
 #include "heliest/common/constants.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::io {
 namespace {
@@ -55,8 +55,8 @@ TEST(LocalFrame, SmallOffsetsFollowTheRadiiOfCurvature) {
 }
 
 TEST(LocalFrame, RoundTripsWithinAMicrometre) {
-  heliest_sim::Rng rng(12);
-  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-10000, 10000); };
+  heliest_support::Rng rng(12);
+  const auto u = [&](heliest_support::Rng& g) { return g.uniform(-10000, 10000); };
   for (double lat_deg : {0.0, 34.02, 71.0, -33.9}) {
     const LocalFrame frame({lat_deg * kDeg, 151.2 * kDeg, 30});
     for (int i = 0; i < 1000; ++i) {

@@ -5,14 +5,14 @@
 #include <sstream>
 
 #include "can/sensor_csv.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::io {
 namespace {
 
 std::vector<can::AnyMessage> random_inputs(int n) {
-  heliest_sim::Rng rng(8);
-  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-3, 3); };
+  heliest_support::Rng rng(8);
+  const auto u = [&](heliest_support::Rng& g) { return g.uniform(-3, 3); };
   std::vector<can::AnyMessage> out;
   for (int i = 0; i < n; ++i) {
     const can::TimeTag tt{static_cast<std::int64_t>(rng() >> 2)};  // full positive DF@20 range

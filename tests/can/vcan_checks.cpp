@@ -18,7 +18,7 @@
 #include "can/candump_log.hpp"
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::io {
 namespace {
@@ -99,8 +99,8 @@ bool same_frame(const can::Frame& a, const can::Frame& b) {
 
 // A varied, deterministic stream of heliest frames: every message type with random values.
 std::vector<can::Frame> message_frames(int n, unsigned seed) {
-  heliest_sim::Rng rng(seed);
-  const auto u = [&](heliest_sim::Rng& g) { return g.uniform(-1, 1); };
+  heliest_support::Rng rng(seed);
+  const auto u = [&](heliest_support::Rng& g) { return g.uniform(-1, 1); };
   std::vector<can::Frame> out;
   for (int i = 0; i < n; ++i) {
     can::Frame f;

@@ -1,6 +1,6 @@
 // The support shared by the library, the simulator, the tools and the tests: the one angle wrap
-// (heliest::wrap_pi, [-pi, pi)), the one random-number generator (heliest_sim::Rng) and the one
-// number parser (heliest_sim/parse.hpp). Oracles: the interval's definition and exact congruence
+// (heliest::wrap_pi, [-pi, pi)), the one random-number generator (heliest_support::Rng) and the one
+// number parser (heliest_support/parse.hpp). Oracles: the interval's definition and exact congruence
 // (computed in long double), the moments and tail frequencies of the distributions, and texts
 // whose number-ness is known.
 #include <gtest/gtest.h>
@@ -13,8 +13,8 @@
 
 #include "heliest/common/constants.hpp"
 #include "heliest/math/euler.hpp"
-#include "heliest_sim/parse.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/parse.hpp"
+#include "heliest_support/rng.hpp"
 #include "support.hpp"
 
 namespace heliest::test {
@@ -59,7 +59,7 @@ TYPED_TEST(WrapPi, CongruentAndInsideEverywhere) {
   using S = TypeParam;
   const long double tp = static_cast<long double>(S(heliest::two_pi));
   const S p = S(heliest::pi);
-  heliest_sim::Rng rng(11);
+  heliest_support::Rng rng(11);
   for (int i = 0; i < 20000; ++i) {
     const S a = S((rng.uniform() - 0.5) * (i % 2 ? 40.0 : 1e4));
     const S w = heliest::wrap_pi(a);
@@ -75,7 +75,7 @@ TYPED_TEST(WrapPi, CongruentAndInsideEverywhere) {
 // ---- the one RNG ---------------------------------------------------------------------------
 
 TEST(Rng, UniformIsInsideTheOpenIntervalWithTheRightMoments) {
-  heliest_sim::Rng r(3);
+  heliest_support::Rng r(3);
   const int n = 200000;
   double sum = 0, sum2 = 0;
   for (int i = 0; i < n; ++i) {
@@ -90,7 +90,7 @@ TEST(Rng, UniformIsInsideTheOpenIntervalWithTheRightMoments) {
 }
 
 TEST(Rng, NormalHasUnitMomentsAndGaussianTails) {
-  heliest_sim::Rng r(5, 2);
+  heliest_support::Rng r(5, 2);
   const int n = 400000;
   double sum = 0, sum2 = 0, sum4 = 0;
   int beyond2 = 0;
@@ -107,7 +107,7 @@ TEST(Rng, NormalHasUnitMomentsAndGaussianTails) {
 }
 
 TEST(Rng, SeedsAndStreamsAreReproducibleAndIndependent) {
-  heliest_sim::Rng a(42, 1), b(42, 1), c(42, 2), d(43, 1);
+  heliest_support::Rng a(42, 1), b(42, 1), c(42, 2), d(43, 1);
   std::set<std::uint64_t> firsts;
   for (int i = 0; i < 1000; ++i) {
     const std::uint64_t x = a.next();
@@ -116,7 +116,7 @@ TEST(Rng, SeedsAndStreamsAreReproducibleAndIndependent) {
   }
   EXPECT_EQ(firsts.size(), 1000u);
   // Other streams and seeds: correlation of the uniforms within 5 sigma of 0.
-  heliest_sim::Rng a2(42, 1);
+  heliest_support::Rng a2(42, 1);
   const int n = 100000;
   double sc = 0, sd = 0;
   for (int i = 0; i < n; ++i) {
@@ -133,33 +133,33 @@ TEST(Rng, SeedsAndStreamsAreReproducibleAndIndependent) {
 TEST(Parse, FiniteNumbersOnlyAndTheWholeText) {
   double v = -7;
   for (const char* good : {"0", "1", "-2.5", "1e-9", "3.", ".5", "+4", "1E3", "0x1p-2"}) {
-    EXPECT_TRUE(heliest_sim::parse_finite(good, v)) << good;
+    EXPECT_TRUE(heliest_support::parse_finite(good, v)) << good;
     EXPECT_EQ(v, std::strtod(good, nullptr)) << good;
   }
   v = -7;
   for (const char* bad : {"", " 1", "1 ", "3x", "nan", "NaN", "inf", "-inf", "1e999", "-1e999", "1,5", "--1", "e3"}) {
-    EXPECT_FALSE(heliest_sim::parse_finite(bad, v)) << bad;
+    EXPECT_FALSE(heliest_support::parse_finite(bad, v)) << bad;
     EXPECT_EQ(v, -7) << bad;  // untouched on failure
   }
 }
 
 TEST(Parse, IntegersAndTriples) {
   std::uint64_t n = 9;
-  EXPECT_TRUE(heliest_sim::parse_u64("0", n));
+  EXPECT_TRUE(heliest_support::parse_u64("0", n));
   EXPECT_EQ(n, 0u);
-  EXPECT_TRUE(heliest_sim::parse_u64("18446744073709551615", n));
+  EXPECT_TRUE(heliest_support::parse_u64("18446744073709551615", n));
   EXPECT_EQ(n, std::numeric_limits<std::uint64_t>::max());
   n = 9;
   for (const char* bad : {"", "-1", "+1", " 1", "1.0", "1e3", "18446744073709551616", "12a"}) {
-    EXPECT_FALSE(heliest_sim::parse_u64(bad, n)) << bad;
+    EXPECT_FALSE(heliest_support::parse_u64(bad, n)) << bad;
     EXPECT_EQ(n, 9u) << bad;
   }
   Eigen::Vector3d x(7, 7, 7);
-  EXPECT_TRUE(heliest_sim::parse_vec3("1,-2.5,3e-3", x));
+  EXPECT_TRUE(heliest_support::parse_vec3("1,-2.5,3e-3", x));
   EXPECT_EQ(x, Eigen::Vector3d(1, -2.5, 3e-3));
   x = Eigen::Vector3d(7, 7, 7);
   for (const char* bad : {"", "1,2", "1,2,3,4", "1,2,3,", "1,,3", "1,2,nan", "a,b,c"}) {
-    EXPECT_FALSE(heliest_sim::parse_vec3(bad, x)) << bad;
+    EXPECT_FALSE(heliest_support::parse_vec3(bad, x)) << bad;
     EXPECT_EQ(x, Eigen::Vector3d(7, 7, 7)) << bad;
   }
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The tests' random numbers: the simulator's xoshiro256** (heliest_sim::Rng, seeded through
+// The tests' random numbers: the simulator's xoshiro256** (heliest_support::Rng, seeded through
 // splitmix64, Box-Muller normals), the project's one RNG, with the vector draws tests need on top.
 // Seeded streams are the same on every platform and standard library, so a failing seed reproduces.
 
@@ -7,12 +7,12 @@
 
 #include <Eigen/Core>
 
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest::test {
 
-/// The one engine (include/heliest_sim/rng.hpp, header-only: nothing of the simulator is linked).
-using RngEngine = ::heliest_sim::Rng;
+/// The one engine (include/heliest_support/rng.hpp, header-only: nothing of the simulator is linked).
+using RngEngine = ::heliest_support::Rng;
 
 class Rng : public RngEngine {
  public:

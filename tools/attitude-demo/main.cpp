@@ -13,8 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <heliest/heliest.hpp>
 
-#include "heliest_sim/parse.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/parse.hpp"
+#include "heliest_support/rng.hpp"
 #include "io/cli.hpp"  // the one command-line parse step of the programs
 
 namespace {
@@ -41,14 +41,14 @@ int main(int argc, char** argv) {
   CLI::App app("heliest-attitude-demo: the indirect attitude filter on synthetic data with the paper's noise\n"
                "figures, against dead reckoning and the raw attitude sensors (an accuracy table).",
                "heliest-attitude-demo");
-  // Numbers through heliest_sim::parse_finite (CLI11's own would take "nan" and "inf").
+  // Numbers through heliest_support::parse_finite (CLI11's own would take "nan" and "inf").
   auto finite = [&app](const char* flag, double& target, double lo, double hi, const char* unit, const char* help) {
     return app
         .add_option_function<std::string>(
             flag,
             [flag, &target, lo, hi](const std::string& v) {
               double x = 0;
-              if (!heliest_sim::parse_finite(v, x) || !(x > lo && x <= hi))
+              if (!heliest_support::parse_finite(v, x) || !(x > lo && x <= hi))
                 throw CLI::ValidationError(std::string(flag) + ": '" + v + "' is not a number in (" +
                                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
               target = x;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   app.add_option_function<std::string>(
          "--seed",
          [&seed](const std::string& v) {
-           if (!heliest_sim::parse_u64(v, seed))
+           if (!heliest_support::parse_u64(v, seed))
              throw CLI::ValidationError("--seed: '" + v + "' is not a non-negative integer");
          },
          "random seed (default 1)")
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   if (const auto exit_status = heliest::io::parse_command_line(app, argc, argv)) return *exit_status;
 
   const double dt = 0.01, sr = 0.009 * kDeg, sw = 0.0005012 * kDeg, sigma = 0.01;
-  heliest_sim::Rng rng(seed);
+  heliest_support::Rng rng(seed);
   Eigen::Vector3d bias = Eigen::Vector3d::Constant(bias_deg * kDeg);
 
   heliest::AttitudeFilter<double> filter;

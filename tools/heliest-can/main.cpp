@@ -30,7 +30,7 @@
 #include "heliest/can/codec.hpp"
 #include "heliest/common/constants.hpp"
 #include "heliest/common/time.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace {
 
@@ -129,8 +129,8 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
     return 1;
   }
   io::CaptureWriter cap(out, iface);
-  heliest_sim::Rng rng(2024);
-  const auto n = [](heliest_sim::Rng& g) { return g.normal(); };
+  heliest_support::Rng rng(2024);
+  const auto n = [](heliest_support::Rng& g) { return g.normal(); };
   const long steps = std::lround(seconds * 100);
   for (long k = 0; k < steps; ++k) {
     const double t = k * 0.01;

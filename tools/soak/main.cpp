@@ -44,7 +44,7 @@
 #include "io/estimator_loop.hpp"
 #include "heliest_sim/capture.hpp"
 #include "heliest_sim/estimator_observer.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
 
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   io::EstimatorLoop<heliest::Estimator<double>> loop(
       est, io::Geodetic{kOriginDeg[0] * heliest::deg, kOriginDeg[1] * heliest::deg, kOriginDeg[2]},
       opt.csv.empty() ? nullptr : &csv);
-  hs::Rng loss(opt.seed, kLossStream);
+  heliest_support::Rng loss(opt.seed, kLossStream);
   std::uint64_t dropped = 0, corrupted = 0;
   std::string line;
 

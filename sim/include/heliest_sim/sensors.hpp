@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "heliest_sim/rigid_body.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 
 namespace heliest_sim {
+
+using heliest_support::Rng;  // the one RNG (include/heliest_support/rng.hpp)
 
 // IMU output over one interval [t_valid - interval, t_valid]: the C-MIGITS-style increments
 // delta-theta = int(w_m dt) and delta-v = int(f_m dt) in body axes (gravity and sensor errors not

@@ -1,7 +1,8 @@
-// The one number parser of the simulator's programs (heliest-sim, heliest-results,
-// heliest-attitude-demo): their options (through CLI11, heliest_sim/cli.hpp), scenario files and
-// fault specs. The whole text must be one number, so that "1e999", "nan", "3x", " 3" or "" are
-// refused, not half-read.
+// The one number parser of heliest's programs and file readers: the simulator's options (through
+// CLI11, heliest_sim/cli.hpp), scenario files and fault specs, the tools' options (src/io/cli.hpp,
+// --origin), the sensor CSV. The whole text must be one number, so that "1e999", "nan", "3x", " 3"
+// or "" are refused, not half-read. Support code beside the library (include/heliest_support/),
+// not part of the installed estimation library.
 #pragma once
 
 #include <cerrno>
@@ -13,7 +14,7 @@
 
 #include <Eigen/Core>
 
-namespace heliest_sim {
+namespace heliest_support {
 
 /// A finite decimal number (strtod syntax), the whole of s.
 inline bool parse_finite(const std::string& s, double& v) {
@@ -49,4 +50,4 @@ inline bool parse_vec3(const std::string& s, Eigen::Vector3d& v) {
   return true;
 }
 
-}  // namespace heliest_sim
+}  // namespace heliest_support

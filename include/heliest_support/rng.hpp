@@ -3,9 +3,9 @@
 // because std::normal_distribution is not specified identically across standard libraries.
 //
 // The one random-number generator of heliest: the simulator's sensor noise, the tests, the tools
-// and the fuzzers all draw from it. It lives beside the library's headers (include/, on the include
-// path of heliest::heliest) so that anything can use it without linking the simulator; it is not
-// part of the installed estimation library. Its streams are fixed: seeded results (the simulator's
+// and the fuzzers all draw from it. It lives beside the library's headers (include/heliest_support/,
+// on the include path of heliest::heliest) so that anything can use it without linking the
+// simulator; it is not part of the installed estimation library. Its streams are fixed: seeded results (the simulator's
 // runs, docs/results.md) depend on every bit of them.
 #pragma once
 
@@ -14,7 +14,7 @@
 
 #include "heliest/common/constants.hpp"
 
-namespace heliest_sim {
+namespace heliest_support {
 
 inline std::uint64_t splitmix64(std::uint64_t& s) {
   std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
@@ -76,4 +76,4 @@ class Rng {
   bool has_spare_ = false;
 };
 
-}  // namespace heliest_sim
+}  // namespace heliest_support
