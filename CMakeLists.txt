@@ -12,16 +12,18 @@ option(HELIEST_BUILD_SIM "Build the helicopter simulator (sim/)" ${HELIEST_IS_TO
 option(HELIEST_BUILD_TOOLS "Build the CAN reader and the command-line tools (src/, tools/)" ${HELIEST_IS_TOP})
 option(HELIEST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HELIEST_IS_TOP})
 option(HELIEST_SANITIZE "Build the project's own targets with ASan and UBSan" OFF)
-option(HELIEST_FUZZ "Also build the libFuzzer targets (clang; the sanitizer build): everything coverage-instrumented" OFF)
+option(HELIEST_FUZZ "Also build the libFuzzer targets (clang; the sanitizer build)" OFF)
 if(HELIEST_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "HELIEST_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (tools/run-tests --sanitize does)")
   endif()
-  # Coverage instrumentation and the sanitizers on every translation unit, so that libFuzzer sees
-  # inside the CAN library too; the fuzz targets add -fsanitize=fuzzer for libFuzzer's main().
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+  # The sanitizers on every translation unit; libFuzzer's coverage instrumentation only on the code
+  # the fuzz targets run (their inputs, the CAN library, the filter and Estimator instantiations:
+  # HELIEST_FUZZ_COVERAGE), so that the rest of the suite does not run instrumented. The fuzz
+  # targets add -fsanitize=fuzzer for libFuzzer's main().
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  set(HELIEST_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -37,20 +39,37 @@ target_link_libraries(heliest INTERFACE Eigen3::Eigen)
 target_compile_features(heliest INTERFACE cxx_std_17)
 
 # --- flags for the project's own targets only (consumers get none of these) ---------------
-add_library(heliest_project_flags INTERFACE)
-target_compile_options(heliest_project_flags INTERFACE -Wall -Wextra -Wpedantic -Werror
+# heliest_warnings: warnings and sanitizers; heliest_project_flags adds heliest_instances (below).
+add_library(heliest_warnings INTERFACE)
+target_compile_options(heliest_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
   # clang's -Wpedantic: GoogleTest's TYPED_TEST_SUITE(Name, Types) leaves its variadic part empty.
   $<$<CXX_COMPILER_ID:Clang>:-Wno-gnu-zero-variadic-macro-arguments>)
 if(HELIEST_SANITIZE)
   # GCC 12 with the sanitizers' instrumentation reports maybe-uninitialized inside the standard
   # library (std::function in <regex>) where nothing is: kept as a warning, not an error, there
   # (clang, which tools/run-tests --sanitize uses, has no such warning).
-  target_compile_options(heliest_project_flags INTERFACE
+  target_compile_options(heliest_warnings INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
     $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
-  target_link_options(heliest_project_flags INTERFACE -fsanitize=address,undefined)
+  target_link_options(heliest_warnings INTERFACE -fsanitize=address,undefined)
 endif()
-target_compile_features(heliest_project_flags INTERFACE cxx_std_17)
+target_compile_features(heliest_warnings INTERFACE cxx_std_17)
+
+# The filters and the Estimator for float and double, instantiated once. GCC spends most of a test
+# file's compile time instantiating them (overload resolution in Eigen's expression templates,
+# about 10-20 s per class and scalar); with HELIEST_EXTERN_TEMPLATES their headers declare these
+# instantiations extern, so the project's other translation units only call them. Consumers of the
+# header-only library see none of this.
+add_library(heliest_instances STATIC
+  src/instances/attitude_filter_float.cpp src/instances/attitude_filter_double.cpp
+  src/instances/translation_filter_float.cpp src/instances/translation_filter_double.cpp
+  src/instances/estimator_float.cpp src/instances/estimator_double.cpp)
+target_link_libraries(heliest_instances PUBLIC heliest PRIVATE heliest_warnings)
+target_compile_definitions(heliest_instances PUBLIC HELIEST_EXTERN_TEMPLATES)
+target_compile_options(heliest_instances PRIVATE ${HELIEST_FUZZ_COVERAGE})
+
+add_library(heliest_project_flags INTERFACE)
+target_link_libraries(heliest_project_flags INTERFACE heliest_warnings heliest_instances)
 
 if(HELIEST_IS_TOP AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

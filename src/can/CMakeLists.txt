@@ -17,3 +17,4 @@ add_library(heliest::can_io ALIAS heliest_can_io)
 target_include_directories(heliest_can_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(heliest_can_io SYSTEM PUBLIC ${GEOGRAPHICLIB_INCLUDE_DIR})
 target_link_libraries(heliest_can_io PUBLIC heliest::heliest ${GEOGRAPHICLIB_LIBRARY} PRIVATE heliest_project_flags)
+target_compile_options(heliest_can_io PRIVATE ${HELIEST_FUZZ_COVERAGE})  # CMakeLists.txt, HELIEST_FUZZ

@@ -57,50 +57,21 @@ class AttitudeFilter {
   }
 
   /// Starts the filter at q0, b0 with the configured diagonal initial covariance.
-  Status initialise(const Quat& q0, const Vec3& b0 = Vec3::Zero()) {
-    Vector6<Scalar> d;
-    d << Vec3::Constant(config_.initial_sigma_attitude * config_.initial_sigma_attitude),
-        Vec3::Constant(config_.initial_sigma_bias * config_.initial_sigma_bias);
-    return initialise(q0, b0, d.asDiagonal());
-  }
+  Status initialise(const Quat& q0, const Vec3& b0 = Vec3::Zero());
 
   /// Starts the filter at q0, b0 with covariance P0 (symmetric positive definite).
-  Status initialise(const Quat& q0, const Vec3& b0, const Mat6& P0) {
-    if (config_status_ != Status::ok) return config_status_;
-    if (!is_finite(q0.coeffs()) || !is_finite(b0) || !is_finite(P0)) return Status::non_finite_input;
-    if (std::fabs(q0.norm() - Scalar(1)) > config_.unit_tolerance) return Status::not_unit_quaternion;
-    const Mat6 Ps = (P0 + P0.transpose()) / Scalar(2);
-    if (Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::bad_covariance;
-    q_ = q0.normalized().canonical();
-    b_ = b0;
-    P_ = Ps;
-    gyro_.reset();
-    initialised_ = true;
-    return Status::ok;
-  }
+  Status initialise(const Quat& q0, const Vec3& b0, const Mat6& P0);
 
   // ---- propagation (eqs. 8-13) -------------------------------------------------------------
 
   /// Propagates over dt with the gyro rate measured at the end of the interval, t_k (eq. 8); the
   /// rate of the previous call is the rate at t_{k-1}. rad/s, s.
-  Status propagate(const Vec3& omega_measured, Scalar dt) {
-    if (const Status s = check_step(omega_measured, dt, Scalar(1)); s != Status::ok) return reject_step(s);
-    Vec3 w_prev, w_now;  // omega_{k-1/k-1} and omega_{k/k-1} (eqs. 8-9)
-    gyro_.from_rate(omega_measured, b_, w_prev, w_now);
-    advance(w_prev, w_now, dt);
-    return Status::ok;
-  }
+  Status propagate(const Vec3& omega_measured, Scalar dt);
 
   /// Propagates over dt with a delta-theta increment (the integral of the measured rate over the
   /// interval, as a C-MIGITS sends it). rad, s. The rate is taken as linear across this and the
   /// previous increment, which recovers eq. 10's end-point rates and its commutator term.
-  Status propagate_increment(const Vec3& delta_theta, Scalar dt) {
-    if (const Status s = check_step(delta_theta, dt, dt); s != Status::ok) return reject_step(s);
-    Vec3 w_start, w_end;
-    gyro_.from_increment(delta_theta, dt, b_, w_start, w_end);
-    advance(w_start, w_end, dt);
-    return Status::ok;
-  }
+  Status propagate_increment(const Vec3& delta_theta, Scalar dt);
 
   // ---- measurement updates (eqs. 14-16) ------------------------------------------------------
 
@@ -112,88 +83,22 @@ class AttitudeFilter {
   /// The same, for a sample taken when the estimate was q_at (a late sample: its innovation and
   /// Jacobian are formed against the attitude of its own time; the present covariance is used).
   UpdateResult<Scalar, 2> update_inclinometers_at(const Quat& q_at, Scalar roll, Scalar pitch,
-                                                  Scalar sigma = Scalar(0)) {
-    UpdateResult<Scalar, 2> r;
-    if (!initialised_) return invalid(r, Status::not_initialised, counters_.inclinometer);
-    if (!is_finite(roll) || !is_finite(pitch) || !is_finite(sigma)) return invalid(r, Status::non_finite_input, counters_.inclinometer);
-    const Euler<Scalar> e = euler_from_quaternion(q_at);
-    Eigen::Matrix<Scalar, 2, 6> H = Eigen::Matrix<Scalar, 2, 6>::Zero();
-    H.template leftCols<3>() = euler_jacobian(e).template topRows<2>();
-    const Eigen::Matrix<Scalar, 2, 1> z(wrap_pi(roll - e.phi), pitch - e.theta);
-    const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_inclinometer;
-    return update<2>(z, H, Eigen::Matrix<Scalar, 2, 2>::Identity() * (s * s), config_.gate_inclinometer,
-                     counters_.inclinometer);
-  }
+                                                  Scalar sigma = Scalar(0));
 
   /// Compass: yaw psi (rad); the innovation is wrapped into [-pi, pi).
   UpdateResult<Scalar, 1> update_compass(Scalar yaw, Scalar sigma = Scalar(0)) { return update_compass_at(q_, yaw, sigma); }
 
   /// The same, for a sample taken when the estimate was q_at (see update_inclinometers_at).
-  UpdateResult<Scalar, 1> update_compass_at(const Quat& q_at, Scalar yaw, Scalar sigma = Scalar(0)) {
-    UpdateResult<Scalar, 1> r;
-    if (!initialised_) return invalid(r, Status::not_initialised, counters_.compass);
-    if (!is_finite(yaw) || !is_finite(sigma)) return invalid(r, Status::non_finite_input, counters_.compass);
-    const Euler<Scalar> e = euler_from_quaternion(q_at);
-    Eigen::Matrix<Scalar, 1, 6> H = Eigen::Matrix<Scalar, 1, 6>::Zero();
-    H.template leftCols<3>() = euler_jacobian(e).template bottomRows<1>();
-    const Eigen::Matrix<Scalar, 1, 1> z(wrap_pi(yaw - e.psi));
-    const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_compass;
-    return update<1>(z, H, Eigen::Matrix<Scalar, 1, 1>::Constant(s * s), config_.gate_compass, counters_.compass);
-  }
+  UpdateResult<Scalar, 1> update_compass_at(const Quat& q_at, Scalar yaw, Scalar sigma = Scalar(0));
 
   /// Whole attitude as a quaternion (e.g. from a star tracker or a reference system); isotropic
   /// sigma in rad per axis.
-  UpdateResult<Scalar, 3> update_attitude(const Quat& q_measured, Scalar sigma = Scalar(0)) {
-    UpdateResult<Scalar, 3> r;
-    if (!initialised_) return invalid(r, Status::not_initialised, counters_.attitude);
-    if (!is_finite(q_measured.coeffs()) || !is_finite(sigma)) return invalid(r, Status::non_finite_input, counters_.attitude);
-    if (std::fabs(q_measured.norm() - Scalar(1)) > config_.unit_tolerance)
-      return invalid(r, Status::not_unit_quaternion, counters_.attitude);
-    Eigen::Matrix<Scalar, 3, 6> H = Eigen::Matrix<Scalar, 3, 6>::Zero();
-    H.template leftCols<3>().setIdentity();
-    const Vec3 z = q_measured.normalized().small_angle_from(q_);
-    const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_attitude;
-    return update<3>(z, H, Mat3::Identity() * (s * s), config_.gate_attitude, counters_.attitude);
-  }
+  UpdateResult<Scalar, 3> update_attitude(const Quat& q_measured, Scalar sigma = Scalar(0));
 
   /// A generic linear update of the error state: residual = H [delta-theta; delta-b] + noise(R).
   template <int M>
   UpdateResult<Scalar, M> update(const Eigen::Matrix<Scalar, M, 1>& residual, const Eigen::Matrix<Scalar, M, 6>& H,
-                                 const Eigen::Matrix<Scalar, M, M>& R, Scalar gate, UpdateCounters& counter) {
-    using VecM = Eigen::Matrix<Scalar, M, 1>;
-    using MatM = Eigen::Matrix<Scalar, M, M>;
-    UpdateResult<Scalar, M> r;
-    r.innovation = residual;
-    if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
-    const Eigen::Matrix<Scalar, 6, M> PHt = P_ * H.transpose();
-    r.S = H * PHt + R;
-    r.S = symmetric_part(r.S);
-    const Eigen::LLT<MatM> llt(r.S);
-    if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation, counter);
-    const VecM Sinv_z = llt.solve(residual);
-    r.nis = residual.dot(Sinv_z);
-    if (gate > Scalar(0) && !(r.nis <= gate)) {
-      r.status = Status::rejected_by_gate;
-      ++counter.gated;
-      return r;
-    }
-    // K = P H^T S^-1 (eq. 14), computed as (S^-1 H P)^T since S and P are symmetric, column by
-    // column (solve_columns: no blocked solver, no allocator in firmware).
-    const Eigen::Matrix<Scalar, 6, M> K = solve_columns(llt, Eigen::Matrix<Scalar, M, 6>(PHt.transpose())).transpose();
-    const Vector6<Scalar> dx = K * residual;  // eq. 16
-    // Joseph form (stable and symmetric, unlike eq. 15 in finite precision).
-    const Mat6 IKH = Mat6::Identity() - K * H;
-    Mat6 P = IKH * P_ * IKH.transpose() + K * R * K.transpose();
-    P = symmetric_part(P);
-    const Quat q = (Quat::from_rotation_vector(dx.template head<3>()) * q_).normalized().canonical();  // eq. 16
-    const Vec3 b = b_ + dx.template tail<3>();
-    if (!is_finite(P) || !is_finite(q.coeffs()) || !is_finite(b)) return invalid(r, Status::non_finite_input, counter);
-    q_ = q;
-    b_ = b;
-    P_ = P;
-    ++counter.accepted;
-    return r;
-  }
+                                 const Eigen::Matrix<Scalar, M, M>& R, Scalar gate, UpdateCounters& counter);
 
   // ---- accessors ------------------------------------------------------------------------
 
@@ -248,15 +153,7 @@ class AttitudeFilter {
     return r;
   }
 
-  void advance(const Vec3& w_prev, const Vec3& w_now, Scalar dt) {
-    const Vec3 w_avg = (w_prev + w_now) / Scalar(2);  // eq. 12
-    q_ = propagate_quaternion(q_, w_prev, w_now, dt).canonical();  // eq. 10
-    const Mat6 Phi = attitude_transition(w_avg, dt);                 // eq. 17
-    Mat6 P = Phi * P_ * Phi.transpose() + attitude_process_noise(w_avg, dt, config_.sigma_r, config_.sigma_w);  // eq. 13
-    P_ = (P + P.transpose()) / Scalar(2);
-    last_rate_ = w_now;
-    ++counters_.propagations;
-  }
+  void advance(const Vec3& w_prev, const Vec3& w_now, Scalar dt);
 
   Config config_;
   Status config_status_ = Status::ok;
@@ -268,5 +165,147 @@ class AttitudeFilter {
   bool initialised_ = false;
   AttitudeCounters counters_;
 };
+
+// ---- definitions ----------------------------------------------------------------------------
+// Out of the class body so that, with HELIEST_EXTERN_TEMPLATES, a translation unit does not
+// instantiate them for float and double (see the end of this file).
+
+template <typename Scalar>
+Status AttitudeFilter<Scalar>::initialise(const Quat& q0, const Vec3& b0) {
+  return initialise(q0, b0, initial_diagonal(config_.initial_sigma_attitude, config_.initial_sigma_bias).asDiagonal());
+}
+
+template <typename Scalar>
+Status AttitudeFilter<Scalar>::initialise(const Quat& q0, const Vec3& b0, const Mat6& P0) {
+  if (config_status_ != Status::ok) return config_status_;
+  if (!is_finite(q0.coeffs()) || !is_finite(b0) || !is_finite(P0)) return Status::non_finite_input;
+  if (std::fabs(q0.norm() - Scalar(1)) > config_.unit_tolerance) return Status::not_unit_quaternion;
+  const Mat6 Ps = (P0 + P0.transpose()) / Scalar(2);
+  if (Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::bad_covariance;
+  q_ = q0.normalized().canonical();
+  b_ = b0;
+  P_ = Ps;
+  gyro_.reset();
+  initialised_ = true;
+  return Status::ok;
+}
+
+template <typename Scalar>
+Status AttitudeFilter<Scalar>::propagate(const Vec3& omega_measured, Scalar dt) {
+  if (const Status s = check_step(omega_measured, dt, Scalar(1)); s != Status::ok) return reject_step(s);
+  Vec3 w_prev, w_now;  // omega_{k-1/k-1} and omega_{k/k-1} (eqs. 8-9)
+  gyro_.from_rate(omega_measured, b_, w_prev, w_now);
+  advance(w_prev, w_now, dt);
+  return Status::ok;
+}
+
+template <typename Scalar>
+Status AttitudeFilter<Scalar>::propagate_increment(const Vec3& delta_theta, Scalar dt) {
+  if (const Status s = check_step(delta_theta, dt, dt); s != Status::ok) return reject_step(s);
+  Vec3 w_start, w_end;
+  gyro_.from_increment(delta_theta, dt, b_, w_start, w_end);
+  advance(w_start, w_end, dt);
+  return Status::ok;
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 2> AttitudeFilter<Scalar>::update_inclinometers_at(const Quat& q_at, Scalar roll,
+                                                                        Scalar pitch, Scalar sigma) {
+  UpdateResult<Scalar, 2> r;
+  if (!initialised_) return invalid(r, Status::not_initialised, counters_.inclinometer);
+  if (!is_finite(roll) || !is_finite(pitch) || !is_finite(sigma)) return invalid(r, Status::non_finite_input, counters_.inclinometer);
+  const Euler<Scalar> e = euler_from_quaternion(q_at);
+  Eigen::Matrix<Scalar, 2, 6> H = Eigen::Matrix<Scalar, 2, 6>::Zero();
+  H.template leftCols<3>() = euler_jacobian(e).template topRows<2>();
+  const Eigen::Matrix<Scalar, 2, 1> z(wrap_pi(roll - e.phi), pitch - e.theta);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_inclinometer;
+  return update<2>(z, H, Eigen::Matrix<Scalar, 2, 2>::Identity() * (s * s), config_.gate_inclinometer,
+                   counters_.inclinometer);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 1> AttitudeFilter<Scalar>::update_compass_at(const Quat& q_at, Scalar yaw, Scalar sigma) {
+  UpdateResult<Scalar, 1> r;
+  if (!initialised_) return invalid(r, Status::not_initialised, counters_.compass);
+  if (!is_finite(yaw) || !is_finite(sigma)) return invalid(r, Status::non_finite_input, counters_.compass);
+  const Euler<Scalar> e = euler_from_quaternion(q_at);
+  Eigen::Matrix<Scalar, 1, 6> H = Eigen::Matrix<Scalar, 1, 6>::Zero();
+  H.template leftCols<3>() = euler_jacobian(e).template bottomRows<1>();
+  const Eigen::Matrix<Scalar, 1, 1> z(wrap_pi(yaw - e.psi));
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_compass;
+  return update<1>(z, H, Eigen::Matrix<Scalar, 1, 1>::Constant(s * s), config_.gate_compass, counters_.compass);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> AttitudeFilter<Scalar>::update_attitude(const Quat& q_measured, Scalar sigma) {
+  UpdateResult<Scalar, 3> r;
+  if (!initialised_) return invalid(r, Status::not_initialised, counters_.attitude);
+  if (!is_finite(q_measured.coeffs()) || !is_finite(sigma)) return invalid(r, Status::non_finite_input, counters_.attitude);
+  if (std::fabs(q_measured.norm() - Scalar(1)) > config_.unit_tolerance)
+    return invalid(r, Status::not_unit_quaternion, counters_.attitude);
+  Eigen::Matrix<Scalar, 3, 6> H = Eigen::Matrix<Scalar, 3, 6>::Zero();
+  H.template leftCols<3>().setIdentity();
+  const Vec3 z = q_measured.normalized().small_angle_from(q_);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_attitude;
+  return update<3>(z, H, Mat3::Identity() * (s * s), config_.gate_attitude, counters_.attitude);
+}
+
+template <typename Scalar>
+template <int M>
+UpdateResult<Scalar, M> AttitudeFilter<Scalar>::update(const Eigen::Matrix<Scalar, M, 1>& residual,
+                                                       const Eigen::Matrix<Scalar, M, 6>& H,
+                                                       const Eigen::Matrix<Scalar, M, M>& R, Scalar gate,
+                                                       UpdateCounters& counter) {
+  using VecM = Eigen::Matrix<Scalar, M, 1>;
+  using MatM = Eigen::Matrix<Scalar, M, M>;
+  UpdateResult<Scalar, M> r;
+  r.innovation = residual;
+  if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
+  const Eigen::Matrix<Scalar, 6, M> PHt = P_ * H.transpose();
+  r.S = H * PHt + R;
+  r.S = symmetric_part(r.S);
+  const Eigen::LLT<MatM> llt(r.S);
+  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation, counter);
+  const VecM Sinv_z = llt.solve(residual);
+  r.nis = residual.dot(Sinv_z);
+  if (gate > Scalar(0) && !(r.nis <= gate)) {
+    r.status = Status::rejected_by_gate;
+    ++counter.gated;
+    return r;
+  }
+  // K = P H^T S^-1 (eq. 14), computed as (S^-1 H P)^T since S and P are symmetric, column by
+  // column (solve_columns: no blocked solver, no allocator in firmware).
+  const Eigen::Matrix<Scalar, 6, M> K = solve_columns(llt, Eigen::Matrix<Scalar, M, 6>(PHt.transpose())).transpose();
+  const Vector6<Scalar> dx = K * residual;  // eq. 16
+  // Joseph form (stable and symmetric, unlike eq. 15 in finite precision).
+  const Mat6 IKH = Mat6::Identity() - K * H;
+  Mat6 P = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+  P = symmetric_part(P);
+  const Quat q = (Quat::from_rotation_vector(dx.template head<3>()) * q_).normalized().canonical();  // eq. 16
+  const Vec3 b = b_ + dx.template tail<3>();
+  if (!is_finite(P) || !is_finite(q.coeffs()) || !is_finite(b)) return invalid(r, Status::non_finite_input, counter);
+  q_ = q;
+  b_ = b;
+  P_ = P;
+  ++counter.accepted;
+  return r;
+}
+
+template <typename Scalar>
+void AttitudeFilter<Scalar>::advance(const Vec3& w_prev, const Vec3& w_now, Scalar dt) {
+  const Vec3 w_avg = (w_prev + w_now) / Scalar(2);  // eq. 12
+  q_ = propagate_quaternion(q_, w_prev, w_now, dt).canonical();  // eq. 10
+  const Mat6 Phi = attitude_transition(w_avg, dt);                 // eq. 17
+  Mat6 P = Phi * P_ * Phi.transpose() + attitude_process_noise(w_avg, dt, config_.sigma_r, config_.sigma_w);  // eq. 13
+  P_ = (P + P.transpose()) / Scalar(2);
+  last_rate_ = w_now;
+  ++counters_.propagations;
+}
+
+#ifdef HELIEST_EXTERN_TEMPLATES
+// Instantiated once, in the project's heliest_instances library (src/instances/).
+extern template class AttitudeFilter<float>;
+extern template class AttitudeFilter<double>;
+#endif
 
 }  // namespace heliest

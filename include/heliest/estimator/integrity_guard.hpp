@@ -16,14 +16,6 @@ namespace heliest {
 
 enum class Integrity : std::uint8_t { fine, repaired, lost };
 
-/// The diagonal of a filter's configured initial covariance: what a damaged block is reset to.
-template <typename Scalar>
-Vector6<Scalar> initial_diagonal(Scalar sigma_first, Scalar sigma_second) {
-  Vector6<Scalar> d;
-  d << Vector3<Scalar>::Constant(sigma_first * sigma_first), Vector3<Scalar>::Constant(sigma_second * sigma_second);
-  return d;
-}
-
 template <typename Scalar>
 Integrity guard_integrity(AttitudeFilter<Scalar>& f) {
   if (!f.initialised()) return Integrity::fine;

@@ -1,7 +1,7 @@
 #pragma once
 // heliest::NominalMotion: the nominal translational integration of eqs. 3-5 alone (no covariance,
 // no gain): position and velocity from the specific force rotated to NED plus gravity. This is all
-// dead reckoning needs; TranslationFilter integrates its nominal state with the same equations.
+// dead reckoning needs, and the nominal state TranslationFilter corrects.
 
 #include "heliest/math/types.hpp"
 
@@ -40,6 +40,9 @@ struct NominalMotion {
     u += dv_nav;
     remember(dv_nav / dt, C_body_to_nav);
   }
+
+  /// NED acceleration a_n of the last propagation (mean over the interval for an increment), m/s^2.
+  const Vec3& acceleration() const { return a_prev_; }
 
  private:
   void remember(const Vec3& a, const Mat3& C) {

@@ -38,6 +38,7 @@
 #include "heliest/common/update_result.hpp"
 #include "heliest/math/spd_solve.hpp"
 #include "heliest/math/types.hpp"
+#include "heliest/translation/nominal_motion.hpp"
 #include "heliest/translation/steady_state.hpp"
 #include "heliest/translation/translation_filter_config.hpp"
 
@@ -68,85 +69,30 @@ class TranslationFilter {
   }
 
   /// Starts at position r0 (m, NED) and velocity u0 (m/s) with the configured diagonal covariance.
-  Status initialise(const Vec3& r0, const Vec3& u0 = Vec3::Zero()) {
-    Vector6<Scalar> d;
-    d << Vec3::Constant(config_.initial_sigma_position * config_.initial_sigma_position),
-        Vec3::Constant(config_.initial_sigma_velocity * config_.initial_sigma_velocity);
-    return initialise(r0, u0, d.asDiagonal());
-  }
+  Status initialise(const Vec3& r0, const Vec3& u0 = Vec3::Zero());
 
   /// Starts at r0, u0 with covariance P0 (symmetric positive definite; ignored in fixed-gain mode,
   /// where covariance() starts at the steady-state a-posteriori covariance).
-  Status initialise(const Vec3& r0, const Vec3& u0, const Mat6& P0) {
-    if (config_status_ != Status::ok) return config_status_;
-    if (!is_finite(r0) || !is_finite(u0) || !is_finite(P0)) return Status::non_finite_input;
-    const Mat6 Ps = (P0 + P0.transpose()) / Scalar(2);
-    if (!config_.fixed_gain && Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::bad_covariance;
-    r_ = r0;
-    u_ = u0;
-    P_ = config_.fixed_gain ? per_axis(steady_.P_posterior) : Ps;
-    since_fix_ = Scalar(0);
-    have_prev_ = false;
-    initialised_ = true;
-    return Status::ok;
-  }
+  Status initialise(const Vec3& r0, const Vec3& u0, const Mat6& P0);
 
   // ---- propagation (eqs. 3-5) ----------------------------------------------------------------
 
   /// Propagates over dt with the specific force f_b (m/s^2, body axes) measured at the end of the
   /// interval and the body-to-NED rotation C_bn at that instant; the previous call's acceleration is
   /// the one at the start. Trapezoidal in acceleration: exact for acceleration linear in time.
-  Status propagate(const Vec3& specific_force_body, const Mat3& C_body_to_nav, Scalar dt) {
-    if (const Status s = check_step(specific_force_body, C_body_to_nav, dt, Scalar(1)); s != Status::ok)
-      return reject_step(s);
-    const Vec3 a_now = C_body_to_nav * specific_force_body + gravity_;
-    const Vec3 a_prev = have_prev_ ? a_prev_ : a_now;
-    r_ += u_ * dt + (Scalar(2) * a_prev + a_now) * (dt * dt / Scalar(6));
-    u_ += (a_prev + a_now) * (dt / Scalar(2));
-    advance(a_now, C_body_to_nav, dt);
-    return Status::ok;
-  }
+  Status propagate(const Vec3& specific_force_body, const Mat3& C_body_to_nav, Scalar dt);
 
   /// Propagates over dt with a delta-velocity increment (the integral of the body specific force
   /// over the interval, as a C-MIGITS sends it; m/s) and the body-to-NED rotation at the end of the
   /// interval. The increment is rotated with the mean of the start and end rotations, which is the
   /// first-order rotation correction C_start (dv + 1/2 delta-theta x dv).
-  Status propagate_increment(const Vec3& delta_velocity_body, const Mat3& C_body_to_nav, Scalar dt) {
-    if (const Status s = check_step(delta_velocity_body, C_body_to_nav, dt, dt); s != Status::ok)
-      return reject_step(s);
-    const Mat3 C_mean = have_prev_ ? Mat3((C_prev_ + C_body_to_nav) / Scalar(2)) : C_body_to_nav;
-    const Vec3 dv_nav = C_mean * delta_velocity_body + gravity_ * dt;
-    r_ += u_ * dt + dv_nav * (dt / Scalar(2));
-    u_ += dv_nav;
-    advance(dv_nav / dt, C_body_to_nav, dt);
-    return Status::ok;
-  }
+  Status propagate_increment(const Vec3& delta_velocity_body, const Mat3& C_body_to_nav, Scalar dt);
 
   // ---- GPS update (eqs. 14-16) --------------------------------------------------------------
 
   /// A GPS position fix in the local NED frame (m). sigma (m per axis) <= 0 uses the configured one;
   /// in fixed-gain mode sigma is ignored (the gain was computed for config.sigma_gps).
-  UpdateResult<Scalar, 3> update_gps(const Vec3& position_nav, Scalar sigma = Scalar(0)) {
-    UpdateResult<Scalar, 3> r;
-    if (!initialised_) return invalid(r, Status::not_initialised);
-    if (!is_finite(position_nav) || !is_finite(sigma)) return invalid(r, Status::non_finite_input);
-    // Innovation z - H x_m; the error estimate is -K times it (delta-r = r_m - r_t), so the feedback
-    // x_m -= delta-x_hat adds K times it.
-    r.innovation = position_nav - r_;
-    if (config_.fixed_gain) return update_fixed_gain(r);
-    const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
-    const Mat3 R = Mat3::Identity() * (s * s);
-    r.S = P_.template topLeftCorner<3, 3>() + R;  // H P H^T + R with H = [I 0]
-    r.S = symmetric_part(r.S);
-    const Eigen::LLT<Mat3> llt(r.S);
-    if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
-    r.nis = r.innovation.dot(llt.solve(r.innovation));
-    if (gated(r)) return r;
-    // K = P H^T S^-1 (eq. 14). S is 3x3 and, having passed LLT, positive definite: its closed-form
-    // inverse is accurate and keeps Eigen's blocked matrix solver out of small firmware builds.
-    const Eigen::Matrix<Scalar, 6, 3> K = P_.template leftCols<3>() * r.S.inverse();
-    return commit(r, K * r.innovation, joseph(P_, K, R));
-  }
+  UpdateResult<Scalar, 3> update_gps(const Vec3& position_nav, Scalar sigma = Scalar(0));
 
   /// A GPS fix valid tau seconds ago (it arrived late), at which time the nominal position was
   /// position_at_fix. Fused exactly as if it had been fused on time and the filter then propagated
@@ -155,57 +101,14 @@ class TranslationFilter {
   /// carried forward again; the correction is Phi(tau) times the correction at the fix. Valid while
   /// no other update came in between (this filter has no other kind).
   UpdateResult<Scalar, 3> update_gps_delayed(const Vec3& position_nav, const Vec3& position_at_fix, Scalar tau,
-                                             Scalar sigma = Scalar(0)) {
-    UpdateResult<Scalar, 3> r;
-    if (!initialised_) return invalid(r, Status::not_initialised);
-    if (!is_finite(position_nav) || !is_finite(position_at_fix) || !is_finite(sigma) || !is_finite(tau))
-      return invalid(r, Status::non_finite_input);
-    if (!(tau >= Scalar(0))) return invalid(r, Status::bad_dt);
-    r.innovation = position_nav - position_at_fix;
-    const Scalar q = config_.sigma_q * config_.sigma_q;
-    const Mat3 I = Mat3::Identity();
-    if (config_.fixed_gain) {
-      if (!(tau <= since_fix_)) return invalid(r, Status::stale_sample);  // older than the last fused fix
-      const Matrix2<Scalar> Pg = steady_prior(since_fix_ - tau);
-      const Scalar S = Pg(0, 0) + config_.sigma_gps * config_.sigma_gps;
-      r.S = I * S;
-      r.nis = r.innovation.squaredNorm() / S;
-      if (gated(r)) return r;
-      const Vec3 dr = steady_.K(0) * r.innovation, du = steady_.K(1) * r.innovation;
-      r_ += dr + du * tau;
-      u_ += du;
-      since_fix_ = tau;
-      P_ = per_axis(steady_prior(tau));
-      ++counters_.gps.accepted;
-      return r;
-    }
-    Mat6 Phi = Mat6::Identity(), Phi_inv = Mat6::Identity(), Q;
-    Phi.template topRightCorner<3, 3>() = I * tau;
-    Phi_inv.template topRightCorner<3, 3>() = -I * tau;
-    Q << I * (q * tau * tau * tau / Scalar(3)), I * (q * tau * tau / Scalar(2)), I * (q * tau * tau / Scalar(2)),
-        I * (q * tau);
-    Mat6 Pg = Phi_inv * (P_ - Q) * Phi_inv.transpose();
-    Pg = symmetric_part(Pg);
-    const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
-    const Mat3 R = I * (s * s);
-    r.S = Pg.template topLeftCorner<3, 3>() + R;
-    const Eigen::LLT<Mat3> llt(r.S);
-    if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
-    r.nis = r.innovation.dot(llt.solve(r.innovation));
-    if (gated(r)) return r;
-    // K = Pg H^T S^-1 = (S^-1 H Pg)^T, column by column (solve_columns: no blocked solver).
-    const Eigen::Matrix<Scalar, 6, 3> K = solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template topRows<3>())).transpose();
-    Mat6 P = Phi * joseph(Pg, K, R) * Phi.transpose() + Q;
-    P = symmetric_part(P);
-    return commit(r, Phi * (K * r.innovation), P);
-  }
+                                             Scalar sigma = Scalar(0));
 
   // ---- accessors ------------------------------------------------------------------------
 
-  const Vec3& position() const { return r_; }  ///< r_m, m NED
-  const Vec3& velocity() const { return u_; }  ///< u_m, m/s NED
+  const Vec3& position() const { return motion_.r; }  ///< r_m, m NED
+  const Vec3& velocity() const { return motion_.u; }  ///< u_m, m/s NED
   /// NED acceleration a_n of the last propagation (mean over the interval for an increment), m/s^2.
-  const Vec3& acceleration() const { return a_prev_; }
+  const Vec3& acceleration() const { return motion_.acceleration(); }
   /// [delta-r; delta-u] covariance; in fixed-gain mode the steady state carried since the last fix.
   const Mat6& covariance() const { return P_; }
   /// Discrete steady state for config.gps_period (computed for every config, used in fixed-gain mode).
@@ -218,28 +121,7 @@ class TranslationFilter {
 
   /// Replaces the settings (the state is kept; in fixed-gain mode P follows the new steady state).
   /// Rejects non-finite or non-positive noise figures and limits with Status::bad_noise.
-  Status set_config(const Config& c) {
-    const auto pos = [](Scalar x) { return x > Scalar(0) && std::isfinite(x); };
-    if (!(pos(c.sigma_q) && pos(c.sigma_gps) && std::isfinite(c.gravity) && std::isfinite(c.gate_gps) &&
-          pos(c.gps_period) && pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.max_specific_force) &&
-          pos(c.orthonormal_tolerance) && pos(c.initial_sigma_position) && pos(c.initial_sigma_velocity)))
-      return Status::bad_noise;
-    // Configuration time, once: in double, whatever Scalar is.
-    const DiscreteSteadyState<double> d = steady_state_translation_discrete<double>(
-        double(c.sigma_q) * double(c.sigma_q), double(c.sigma_gps) * double(c.sigma_gps), double(c.gps_period));
-    if (d.status != Status::ok) return d.status;
-    steady_.status = d.status;
-    steady_.P_prior = d.P_prior.cast<Scalar>();
-    steady_.P_posterior = d.P_posterior.cast<Scalar>();
-    steady_.K = d.K.cast<Scalar>();
-    steady_.S = Scalar(d.S);
-    steady_.iterations = d.iterations;
-    config_ = c;
-    gravity_ = Vec3(Scalar(0), Scalar(0), c.gravity);
-    if (c.fixed_gain) P_ = per_axis(steady_prior(since_fix_));
-    config_status_ = Status::ok;
-    return Status::ok;
-  }
+  Status set_config(const Config& c);
 
  private:
   /// The 6x6 covariance of three independent axes that each have the 2x2 covariance p.
@@ -250,16 +132,7 @@ class TranslationFilter {
     return P;
   }
 
-  Status check_step(const Vec3& value, const Mat3& C, Scalar dt, Scalar per) const {
-    if (!initialised_) return Status::not_initialised;
-    if (!is_finite(dt) || !(dt >= config_.min_dt) || !(dt <= config_.max_dt)) return Status::bad_dt;
-    if (!is_finite(value) || !is_finite(C)) return Status::non_finite_input;
-    if (!((C.transpose() * C - Mat3::Identity()).cwiseAbs().maxCoeff() <= config_.orthonormal_tolerance) ||
-        !(C.determinant() > Scalar(0)))
-      return Status::not_rotation_matrix;
-    if (!(value.norm() <= config_.max_specific_force * per)) return Status::specific_force_out_of_range;
-    return Status::ok;
-  }
+  Status check_step(const Vec3& value, const Mat3& C, Scalar dt, Scalar per) const;
 
   Status reject_step(Status s) {
     ++counters_.rejected_propagations;
@@ -278,10 +151,10 @@ class TranslationFilter {
   /// Feeds the estimated error dx back into the nominal state (feedback form) and takes P, unless
   /// anything came out non-finite, in which case nothing changes.
   UpdateResult<Scalar, 3> commit(UpdateResult<Scalar, 3>& r, const Vector6<Scalar>& dx, const Mat6& P) {
-    const Vec3 r_new = r_ + dx.template head<3>(), u_new = u_ + dx.template tail<3>();
+    const Vec3 r_new = motion_.r + dx.template head<3>(), u_new = motion_.u + dx.template tail<3>();
     if (!is_finite(P) || !is_finite(r_new) || !is_finite(u_new)) return invalid(r, Status::non_finite_input);
-    r_ = r_new;
-    u_ = u_new;
+    motion_.r = r_new;
+    motion_.u = u_new;
     P_ = P;
     ++counters_.gps.accepted;
     return r;
@@ -313,63 +186,216 @@ class TranslationFilter {
     return P;
   }
 
-  UpdateResult<Scalar, 3> update_fixed_gain(UpdateResult<Scalar, 3>& r) {
-    const Scalar S = P_(0, 0) + config_.sigma_gps * config_.sigma_gps;
-    r.S = Mat3::Identity() * S;
-    r.nis = r.innovation.squaredNorm() / S;
-    if (gated(r)) return r;
-    const Vec3 r_new = r_ + steady_.K(0) * r.innovation, u_new = u_ + steady_.K(1) * r.innovation;
-    if (!is_finite(r_new) || !is_finite(u_new)) return invalid(r, Status::non_finite_input);
-    r_ = r_new;
-    u_ = u_new;
-    since_fix_ = Scalar(0);
-    P_ = per_axis(steady_.P_posterior);
-    ++counters_.gps.accepted;
-    return r;
-  }
+  UpdateResult<Scalar, 3> update_fixed_gain(UpdateResult<Scalar, 3>& r);
 
-  /// Records the step and propagates P (eq. 13) block-wise: with P = [[A, B], [B^T, D]],
-  /// Phi P Phi^T = [[A + dt (B + B^T) + dt^2 D, B + dt D], [., D]], plus Q_k.
-  void advance(const Vec3& a_now, const Mat3& C, Scalar dt) {
-    a_prev_ = a_now;
-    C_prev_ = C;
-    have_prev_ = true;
-    ++counters_.propagations;
-    if (config_.fixed_gain) {
-      since_fix_ += dt;
-      const Matrix2<Scalar> p = steady_prior(since_fix_);
-      P_.diagonal() << p(0, 0), p(0, 0), p(0, 0), p(1, 1), p(1, 1), p(1, 1);
-      P_.template topRightCorner<3, 3>().diagonal().setConstant(p(0, 1));
-      P_.template bottomLeftCorner<3, 3>().diagonal().setConstant(p(0, 1));
-      return;
-    }
-    const Scalar q = config_.sigma_q * config_.sigma_q;
-    const Mat3 A = P_.template topLeftCorner<3, 3>(), B = P_.template topRightCorner<3, 3>(),
-               D = P_.template bottomRightCorner<3, 3>();
-    const Mat3 BD = B + dt * D;
-    Mat3 A_new = A + dt * (B + B.transpose()) + (dt * dt) * D;
-    A_new.diagonal().array() += q * dt * dt * dt / Scalar(3);
-    Mat3 B_new = BD;
-    B_new.diagonal().array() += q * dt * dt / Scalar(2);
-    P_.template topLeftCorner<3, 3>() = (A_new + A_new.transpose()) / Scalar(2);
-    P_.template topRightCorner<3, 3>() = B_new;
-    P_.template bottomLeftCorner<3, 3>() = B_new.transpose();
-    P_.template bottomRightCorner<3, 3>().diagonal().array() += q * dt;
-  }
+  /// Propagates P (eq. 13) over dt after the nominal state has been.
+  void advance_covariance(Scalar dt);
 
   Config config_;
   Status config_status_ = Status::ok;
   DiscreteSteadyState<Scalar> steady_;
-  Vec3 gravity_ = Vec3::Zero();
-  Vec3 r_ = Vec3::Zero();
-  Vec3 u_ = Vec3::Zero();
+  NominalMotion<Scalar> motion_;  ///< r_m, u_m and the integration of eqs. 3-5
   Mat6 P_ = Mat6::Identity();
   Scalar since_fix_ = Scalar(0);  ///< s since the last fused fix (fixed-gain mode)
-  Vec3 a_prev_ = Vec3::Zero();
-  Mat3 C_prev_ = Mat3::Identity();
-  bool have_prev_ = false;
   bool initialised_ = false;
   TranslationCounters counters_;
 };
+
+// ---- definitions ----------------------------------------------------------------------------
+// Out of the class body so that, with HELIEST_EXTERN_TEMPLATES, a translation unit does not
+// instantiate them for float and double (see the end of this file).
+
+template <typename Scalar>
+Status TranslationFilter<Scalar>::initialise(const Vec3& r0, const Vec3& u0) {
+  return initialise(r0, u0, initial_diagonal(config_.initial_sigma_position, config_.initial_sigma_velocity).asDiagonal());
+}
+
+template <typename Scalar>
+Status TranslationFilter<Scalar>::initialise(const Vec3& r0, const Vec3& u0, const Mat6& P0) {
+  if (config_status_ != Status::ok) return config_status_;
+  if (!is_finite(r0) || !is_finite(u0) || !is_finite(P0)) return Status::non_finite_input;
+  const Mat6 Ps = (P0 + P0.transpose()) / Scalar(2);
+  if (!config_.fixed_gain && Eigen::LLT<Mat6>(Ps).info() != Eigen::Success) return Status::bad_covariance;
+  motion_.start(r0, u0);
+  P_ = config_.fixed_gain ? per_axis(steady_.P_posterior) : Ps;
+  since_fix_ = Scalar(0);
+  initialised_ = true;
+  return Status::ok;
+}
+
+template <typename Scalar>
+Status TranslationFilter<Scalar>::propagate(const Vec3& specific_force_body, const Mat3& C_body_to_nav, Scalar dt) {
+  if (const Status s = check_step(specific_force_body, C_body_to_nav, dt, Scalar(1)); s != Status::ok)
+    return reject_step(s);
+  motion_.propagate(specific_force_body, C_body_to_nav, dt);
+  advance_covariance(dt);
+  return Status::ok;
+}
+
+template <typename Scalar>
+Status TranslationFilter<Scalar>::propagate_increment(const Vec3& delta_velocity_body, const Mat3& C_body_to_nav,
+                                                      Scalar dt) {
+  if (const Status s = check_step(delta_velocity_body, C_body_to_nav, dt, dt); s != Status::ok)
+    return reject_step(s);
+  motion_.propagate_increment(delta_velocity_body, C_body_to_nav, dt);
+  advance_covariance(dt);
+  return Status::ok;
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps(const Vec3& position_nav, Scalar sigma) {
+  UpdateResult<Scalar, 3> r;
+  if (!initialised_) return invalid(r, Status::not_initialised);
+  if (!is_finite(position_nav) || !is_finite(sigma)) return invalid(r, Status::non_finite_input);
+  // Innovation z - H x_m; the error estimate is -K times it (delta-r = r_m - r_t), so the feedback
+  // x_m -= delta-x_hat adds K times it.
+  r.innovation = position_nav - motion_.r;
+  if (config_.fixed_gain) return update_fixed_gain(r);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
+  const Mat3 R = Mat3::Identity() * (s * s);
+  r.S = P_.template topLeftCorner<3, 3>() + R;  // H P H^T + R with H = [I 0]
+  r.S = symmetric_part(r.S);
+  const Eigen::LLT<Mat3> llt(r.S);
+  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
+  r.nis = r.innovation.dot(llt.solve(r.innovation));
+  if (gated(r)) return r;
+  // K = P H^T S^-1 (eq. 14). S is 3x3 and, having passed LLT, positive definite: its closed-form
+  // inverse is accurate and keeps Eigen's blocked matrix solver out of small firmware builds.
+  const Eigen::Matrix<Scalar, 6, 3> K = P_.template leftCols<3>() * r.S.inverse();
+  return commit(r, K * r.innovation, joseph(P_, K, R));
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps_delayed(const Vec3& position_nav,
+                                                                      const Vec3& position_at_fix, Scalar tau,
+                                                                      Scalar sigma) {
+  UpdateResult<Scalar, 3> r;
+  if (!initialised_) return invalid(r, Status::not_initialised);
+  if (!is_finite(position_nav) || !is_finite(position_at_fix) || !is_finite(sigma) || !is_finite(tau))
+    return invalid(r, Status::non_finite_input);
+  if (!(tau >= Scalar(0))) return invalid(r, Status::bad_dt);
+  r.innovation = position_nav - position_at_fix;
+  const Scalar q = config_.sigma_q * config_.sigma_q;
+  const Mat3 I = Mat3::Identity();
+  if (config_.fixed_gain) {
+    if (!(tau <= since_fix_)) return invalid(r, Status::stale_sample);  // older than the last fused fix
+    const Matrix2<Scalar> Pg = steady_prior(since_fix_ - tau);
+    const Scalar S = Pg(0, 0) + config_.sigma_gps * config_.sigma_gps;
+    r.S = I * S;
+    r.nis = r.innovation.squaredNorm() / S;
+    if (gated(r)) return r;
+    const Vec3 dr = steady_.K(0) * r.innovation, du = steady_.K(1) * r.innovation;
+    motion_.r += dr + du * tau;
+    motion_.u += du;
+    since_fix_ = tau;
+    P_ = per_axis(steady_prior(tau));
+    ++counters_.gps.accepted;
+    return r;
+  }
+  Mat6 Phi = Mat6::Identity(), Phi_inv = Mat6::Identity(), Q;
+  Phi.template topRightCorner<3, 3>() = I * tau;
+  Phi_inv.template topRightCorner<3, 3>() = -I * tau;
+  Q << I * (q * tau * tau * tau / Scalar(3)), I * (q * tau * tau / Scalar(2)), I * (q * tau * tau / Scalar(2)),
+      I * (q * tau);
+  Mat6 Pg = Phi_inv * (P_ - Q) * Phi_inv.transpose();
+  Pg = symmetric_part(Pg);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
+  const Mat3 R = I * (s * s);
+  r.S = Pg.template topLeftCorner<3, 3>() + R;
+  const Eigen::LLT<Mat3> llt(r.S);
+  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
+  r.nis = r.innovation.dot(llt.solve(r.innovation));
+  if (gated(r)) return r;
+  // K = Pg H^T S^-1 = (S^-1 H Pg)^T, column by column (solve_columns: no blocked solver).
+  const Eigen::Matrix<Scalar, 6, 3> K = solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template topRows<3>())).transpose();
+  Mat6 P = Phi * joseph(Pg, K, R) * Phi.transpose() + Q;
+  P = symmetric_part(P);
+  return commit(r, Phi * (K * r.innovation), P);
+}
+
+template <typename Scalar>
+Status TranslationFilter<Scalar>::set_config(const Config& c) {
+  const auto pos = [](Scalar x) { return x > Scalar(0) && std::isfinite(x); };
+  if (!(pos(c.sigma_q) && pos(c.sigma_gps) && std::isfinite(c.gravity) && std::isfinite(c.gate_gps) &&
+        pos(c.gps_period) && pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.max_specific_force) &&
+        pos(c.orthonormal_tolerance) && pos(c.initial_sigma_position) && pos(c.initial_sigma_velocity)))
+    return Status::bad_noise;
+  // Configuration time, once: in double, whatever Scalar is.
+  const DiscreteSteadyState<double> d = steady_state_translation_discrete<double>(
+      double(c.sigma_q) * double(c.sigma_q), double(c.sigma_gps) * double(c.sigma_gps), double(c.gps_period));
+  if (d.status != Status::ok) return d.status;
+  steady_.status = d.status;
+  steady_.P_prior = d.P_prior.cast<Scalar>();
+  steady_.P_posterior = d.P_posterior.cast<Scalar>();
+  steady_.K = d.K.cast<Scalar>();
+  steady_.S = Scalar(d.S);
+  steady_.iterations = d.iterations;
+  config_ = c;
+  motion_.gravity = Vec3(Scalar(0), Scalar(0), c.gravity);
+  if (c.fixed_gain) P_ = per_axis(steady_prior(since_fix_));
+  config_status_ = Status::ok;
+  return Status::ok;
+}
+
+template <typename Scalar>
+Status TranslationFilter<Scalar>::check_step(const Vec3& value, const Mat3& C, Scalar dt, Scalar per) const {
+  if (!initialised_) return Status::not_initialised;
+  if (!is_finite(dt) || !(dt >= config_.min_dt) || !(dt <= config_.max_dt)) return Status::bad_dt;
+  if (!is_finite(value) || !is_finite(C)) return Status::non_finite_input;
+  if (!((C.transpose() * C - Mat3::Identity()).cwiseAbs().maxCoeff() <= config_.orthonormal_tolerance) ||
+      !(C.determinant() > Scalar(0)))
+    return Status::not_rotation_matrix;
+  if (!(value.norm() <= config_.max_specific_force * per)) return Status::specific_force_out_of_range;
+  return Status::ok;
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_fixed_gain(UpdateResult<Scalar, 3>& r) {
+  const Scalar S = P_(0, 0) + config_.sigma_gps * config_.sigma_gps;
+  r.S = Mat3::Identity() * S;
+  r.nis = r.innovation.squaredNorm() / S;
+  if (gated(r)) return r;
+  const Vec3 r_new = motion_.r + steady_.K(0) * r.innovation, u_new = motion_.u + steady_.K(1) * r.innovation;
+  if (!is_finite(r_new) || !is_finite(u_new)) return invalid(r, Status::non_finite_input);
+  motion_.r = r_new;
+  motion_.u = u_new;
+  since_fix_ = Scalar(0);
+  P_ = per_axis(steady_.P_posterior);
+  ++counters_.gps.accepted;
+  return r;
+}
+
+/// Counts the step and propagates P (eq. 13) block-wise: with P = [[A, B], [B^T, D]],
+/// Phi P Phi^T = [[A + dt (B + B^T) + dt^2 D, B + dt D], [., D]], plus Q_k.
+template <typename Scalar>
+void TranslationFilter<Scalar>::advance_covariance(Scalar dt) {
+  ++counters_.propagations;
+  if (config_.fixed_gain) {
+    since_fix_ += dt;
+    const Matrix2<Scalar> p = steady_prior(since_fix_);
+    P_.diagonal() << p(0, 0), p(0, 0), p(0, 0), p(1, 1), p(1, 1), p(1, 1);
+    P_.template topRightCorner<3, 3>().diagonal().setConstant(p(0, 1));
+    P_.template bottomLeftCorner<3, 3>().diagonal().setConstant(p(0, 1));
+    return;
+  }
+  const Scalar q = config_.sigma_q * config_.sigma_q;
+  const Mat3 A = P_.template topLeftCorner<3, 3>(), B = P_.template topRightCorner<3, 3>(),
+             D = P_.template bottomRightCorner<3, 3>();
+  const Mat3 BD = B + dt * D;
+  Mat3 A_new = A + dt * (B + B.transpose()) + (dt * dt) * D;
+  A_new.diagonal().array() += q * dt * dt * dt / Scalar(3);
+  Mat3 B_new = BD;
+  B_new.diagonal().array() += q * dt * dt / Scalar(2);
+  P_.template topLeftCorner<3, 3>() = (A_new + A_new.transpose()) / Scalar(2);
+  P_.template topRightCorner<3, 3>() = B_new;
+  P_.template bottomLeftCorner<3, 3>() = B_new.transpose();
+  P_.template bottomRightCorner<3, 3>().diagonal().array() += q * dt;
+}
+
+#ifdef HELIEST_EXTERN_TEMPLATES
+// Instantiated once, in the project's heliest_instances library (src/instances/).
+extern template class TranslationFilter<float>;
+extern template class TranslationFilter<double>;
+#endif
 
 }  // namespace heliest

@@ -1,0 +1,152 @@
+#pragma once
+// heliest::Estimator, the loop's control (included by estimator.hpp, which declares the class): the
+// constructor, step() and the base step (one IMU sample propagates both filters and dead reckoning,
+// eqs. 3-5 and 10-13), alignment and re-initialisation, integrity and the published estimate. The
+// fusion of the aiding samples is in estimator_fusion.hpp.
+
+#include "heliest/estimator/estimator.hpp"
+
+namespace heliest {
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Estimator<Scalar, I, A, H>::Estimator(const Config& config)
+    : config_(config), attitude_(config.attitude), translation_(config.translation), dr_(config.translation),
+      health_{SensorHealthMachine(), SensorHealthMachine(config.inclinometer_health),
+              SensorHealthMachine(config.compass_health), SensorHealthMachine(config.gps_health)},
+      monitor_(config.attitude_nis_limit, config.attitude_nis_window) {
+  config_status_ = validate(config);
+  if (config_status_ == Status::ok) config_status_ = attitude_.config_status();
+  if (config_status_ == Status::ok) config_status_ = translation_.config_status();
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+const Estimate<Scalar>& Estimator<Scalar, I, A, H>::step(TimeUs now) {
+  if (!time_in_range(now)) now = imu_.last_us();
+  ImuSample<Scalar> s;
+  while (inputs_.imu().pop(s)) process_imu(s);
+  // Aligning, every queued sample is due (they are what aligns the attitude).
+  const auto next = [&] { return inputs_.next_due(imu_.last_us(), mode_ == EstimatorMode::waiting_for_attitude); };
+  for (Sensor k = next(); k != Sensor::none; k = next()) fuse(k);
+  if (config_.check_integrity) check_integrity();
+  publish(now);
+  return estimate_;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Status Estimator<Scalar, I, A, H>::initialise(const Quat& q0, const Vec3& r0, const Vec3& u0) {
+  if (config_status_ != Status::ok) return config_status_;
+  if (const Status st = attitude_.initialise(q0); st != Status::ok) return st;
+  if (const Status st = translation_.initialise(r0, u0); st != Status::ok) return st;
+  dr_.initialise(q0, r0, u0);
+  history_.clear();
+  mode_ = EstimatorMode::navigating;
+  return Status::ok;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
+  SensorStatus& st = status(Sensor::imu);
+  const auto v = imu_.admit(s, config_.imu_period_us, config_.gyro_range_per_axis,
+                            config_.accelerometer_range_per_axis, config_.max_imu_gap_us);
+  if (v.status == Status::out_of_order) return count(st, v.status, st.out_of_order);
+  if (v.status == Status::rate_out_of_range || v.status == Status::specific_force_out_of_range)
+    return latch(flag_imu_saturated), count(st, v.status, st.saturated);  // lost: bridged by the next
+  if (v.status != Status::ok) return count(st, v.status, st.invalid);
+  if (v.interval == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
+  if (mode_ == EstimatorMode::waiting_for_attitude) {
+    imu_.accept(s, v.dt);
+    return count(st, Status::not_initialised, st.unused);
+  }
+  if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
+    const ImuSample<Scalar> b = imu_.bridge(v.missing);
+    propagate(b.delta_theta, b.delta_velocity, b.rates, v.missing);
+    ++estimate_.imu_gaps;
+  }
+  if (const Status ps = propagate(s.delta_theta, s.delta_velocity, s.rates, v.dt); ps != Status::ok)
+    return count(st, ps, st.invalid);
+  imu_.accept(s, v.dt);
+  const bool pos = translation_.initialised();
+  const Vec3 zero = Vec3::Zero();
+  history_.record({s.time_us, v.dt, attitude_.quaternion(), pos ? translation_.position() : zero,
+                   pos ? translation_.velocity() : zero, pos ? translation_.acceleration() : zero, pos});
+  ++estimate_.steps;
+  st.last_time_us = s.time_us;
+  count(st, Status::ok, st.fused);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Status Estimator<Scalar, I, A, H>::propagate(const Vec3& dtheta, const Vec3& dvel, bool rates, Scalar dt) {
+  const Status st = rates ? attitude_.propagate(dtheta, dt) : attitude_.propagate_increment(dtheta, dt);
+  if (st != Status::ok) return st;
+  const Matrix3<Scalar> C = attitude_.quaternion().body_to_nav();
+  if (translation_.initialised() &&
+      (rates ? translation_.propagate(dvel, C, dt) : translation_.propagate_increment(dvel, C, dt)) != Status::ok)
+    latch(flag_bad_input);
+  rates ? dr_.propagate(dtheta, dvel, dt) : dr_.propagate_increment(dtheta, dvel, dt);
+  return Status::ok;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::try_align(Sensor k) {
+  count(status(k), Status::ok, status(k).fused);
+  if (!alignment_.ready() || attitude_.initialise(alignment_.attitude()) != Status::ok) return;
+  dr_.initialise_attitude(alignment_.attitude());
+  mode_ = EstimatorMode::waiting_for_position;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::start_translation(const GpsSample<Scalar>& s) {
+  SensorStatus& st = status(Sensor::gps);
+  const auto& c = config_.translation;
+  Vector6<Scalar> d = initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity);
+  const Vec3 u0 = carry_.release(s.time_us, d);
+  if (const Status ts = translation_.initialise(s.position, u0, Matrix6<Scalar>(d.asDiagonal())); ts != Status::ok)
+    return count(st, ts, st.invalid);
+  dr_.initialise_position(s.position);  // the unaided baseline restarts at rest
+  mode_ = EstimatorMode::navigating;
+  count(st, Status::ok, st.fused);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::reinitialise() {
+  Vec3 a = Vec3::Zero();
+  Scalar span = Scalar(0);
+  const bool mean = history_.mean_acceleration(a, span);
+  const Scalar q = config_.translation.sigma_q;
+  if (translation_.initialised()) carry_.capture(imu_.last_us(), translation_.velocity(), mean, a, span, q);
+  else carry_.cancel();
+  attitude_.reset(), translation_.reset(), dr_.reset(), alignment_.reset(), history_.clear();
+  mode_ = EstimatorMode::waiting_for_attitude;
+  ++estimate_.reinitialisations;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::check_integrity() {
+  const auto guard = [&](auto& filter) {
+    const Integrity i = guard_integrity(filter);
+    if (i == Integrity::repaired) ++estimate_.covariance_repairs, latch(flag_covariance_repaired);
+    if (i == Integrity::lost) reinitialise();
+    return i != Integrity::lost;
+  };
+  if (guard(attitude_)) guard(translation_);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::publish(TimeUs now) {
+  estimate_.time_us = imu_.last_us(), estimate_.now_us = now, estimate_.mode = mode_;
+  publish_state(estimate_, attitude_, translation_, dr_);
+  const TimeUs periods[] = {config_.imu_period_us, config_.attitude_sensor_period_us,
+                            config_.attitude_sensor_period_us, config_.gps_period_us};
+  estimate_.flags_now = 0;
+  for (std::size_t i = 0; i < sensor_count; ++i) {
+    SensorStatus& st = sensors_[i];
+    st.received = inputs_.received(Sensor(i)), st.dropped = inputs_.dropped(Sensor(i));
+    const bool have = i == 0 ? imu_.have() : have_last_[i];
+    publish_sensor(i, st, health_[i], have, i == 0 ? imu_.last_us() : st.last_time_us, now,
+                   TimeUs(config_.timeout_periods) * periods[i], estimate_.flags_now, estimate_.flags_latched);
+  }
+  estimate_.imu = sensors_[0], estimate_.inclinometer = sensors_[1], estimate_.compass = sensors_[2];
+  estimate_.gps = sensors_[3];
+}
+
+}  // namespace heliest

@@ -1,0 +1,126 @@
+#pragma once
+// heliest::Estimator, the fusion of the aiding samples (included by estimator.hpp, which declares
+// the class): order and staleness, alignment samples, the stuck detector, late samples against the
+// step history, the gate and the sensors' health, the attitude reset policy (eqs. 14-16).
+
+#include "heliest/estimator/estimator.hpp"
+
+namespace heliest {
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::fuse(Sensor k) {
+  if (k == Sensor::inclinometer) {
+    const InclinometerSample<Scalar>& s = *inputs_.inclinometer().front();
+    fuse_attitude_sensor(
+        k, s.time_us, Vec3(s.roll, s.pitch, Scalar(0)), [&] { alignment_.inclinometers(s.roll, s.pitch); },
+        [&](auto& f, const Quat& q) { return f.update_inclinometers_at(q, s.roll, s.pitch); });
+    inputs_.inclinometer().pop();
+  } else if (k == Sensor::compass) {
+    const CompassSample<Scalar>& s = *inputs_.compass().front();
+    fuse_attitude_sensor(k, s.time_us, Vec3(s.yaw, Scalar(0), Scalar(0)), [&] { alignment_.compass(s.yaw); },
+                         [&](auto& f, const Quat& q) { return f.update_compass_at(q, s.yaw); });
+    inputs_.compass().pop();
+  } else {
+    fuse_gps(*inputs_.gps().front());
+    inputs_.gps().pop();
+  }
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::admissible(Sensor k, TimeUs t, bool finite) {
+  SensorStatus& st = status(k);
+  if (!time_in_range(t)) return count(st, Status::bad_time, st.invalid), false;
+  if (have_last_[index(k)] && t <= st.last_time_us) return count(st, Status::out_of_order, st.out_of_order), false;
+  if (mode_ != EstimatorMode::waiting_for_attitude && imu_.last_us() - t > config_.max_latency_us)
+    return count(st, Status::stale_sample, st.stale), false;
+  if (!finite) return count(st, Status::non_finite_input, st.invalid), false;
+  return true;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::stuck(Sensor k, const Vec3& value) {
+  const bool stuck = health_[index(k)].stuck(value == last_value_[index(k)]);
+  if (stuck) count(status(k), Status::stuck, status(k).stuck);
+  else last_value_[index(k)] = value;
+  return stuck;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+template <typename Align, typename Update>
+void Estimator<Scalar, I, A, H>::fuse_attitude_sensor(Sensor k, TimeUs t, const Vec3& value, const Align& align,
+                                                      const Update& update) {
+  if (!admissible(k, t, is_finite(value))) return;
+  mark_used(k, t);
+  if (mode_ == EstimatorMode::waiting_for_attitude) return align(), try_align(k);
+  if (stuck(k, value)) return;
+  const Quat q_at = attitude_at(t, status(k));
+  fuse_with_health(k, attitude_, [&](auto& f) { return update(f, q_at); });
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::fuse_gps(const GpsSample<Scalar>& s) {
+  SensorStatus& st = status(Sensor::gps);
+  if (!admissible(Sensor::gps, s.time_us, is_finite(s.position) && is_finite(s.sigma))) return;
+  if (mode_ == EstimatorMode::waiting_for_attitude) return count(st, Status::not_initialised, st.unused);
+  mark_used(Sensor::gps, s.time_us);
+  if (mode_ == EstimatorMode::waiting_for_position) return start_translation(s);
+  const long j = history_.at_or_after(s.time_us);
+  if (j < 0 || !history_.back(std::size_t(j)).has_position) return count(st, Status::stale_sample, st.stale);
+  if (stuck(Sensor::gps, s.position)) return;
+  // Late fixes are exact (the error dynamics are linear): TranslationFilter::update_gps_delayed.
+  const Scalar tau = history_.time_since(j, s.time_us);
+  const Vec3 r_fix = history_.position_at(j, s.time_us), r0 = translation_.position(), u0 = translation_.velocity();
+  const bool fused = fuse_with_health(Sensor::gps, translation_, [&](auto& f) {
+    const auto r = f.update_gps_delayed(s.position, r_fix, tau, s.sigma);
+    if (r.status == Status::ok || r.status == Status::rejected_by_gate) gps_innovation_ = r.innovation;
+    return r;
+  });
+  if (!fused) return;
+  last_gps_fused_us_ = s.time_us;
+  history_.carry_correction(j, tau, translation_.position() - r0, translation_.velocity() - u0);
+  if (j > 0) ++st.late;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+template <typename Filter, typename Update>
+bool Estimator<Scalar, I, A, H>::fuse_with_health(Sensor k, Filter& filter, const Update& update) {
+  const bool isolated = health_[index(k)].failed();
+  const auto r = isolated ? [&] { Filter probe = filter; return update(probe); }() : update(filter);
+  count_update(status(k), r, isolated);
+  if (health_[index(k)].judge(r.status) == SensorHealthMachine::Event::failed) suspect_attitude();
+  const bool fused = !isolated && r.status == Status::ok;
+  const Scalar nis_per_dof = Scalar(r.nis) / Scalar(r.innovation.size());
+  if (fused && k != Sensor::gps && monitor_.observe(k == Sensor::compass, nis_per_dof)) reopen_attitude();
+  return fused;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::suspect_attitude() {
+  const Suspect what = suspect(health_[1].failed(), health_[2].failed(), health_[3].failed());
+  if (what != Suspect::none) reopen_attitude();
+  if (what != Suspect::attitude_and_translation || !translation_.initialised()) return;
+  const auto& c = config_.translation;
+  const Scalar since_fix = seconds<Scalar>(imu_.last_us() - last_gps_fused_us_);
+  const Vector6<Scalar> d =
+      reopened_translation(initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity), gps_innovation_, since_fix);
+  translation_.initialise(translation_.position(), translation_.velocity(), Matrix6<Scalar>(d.asDiagonal()));
+  ++estimate_.translation_resets;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::reopen_attitude() {
+  attitude_.initialise(attitude_.quaternion(), attitude_.bias());
+  monitor_.reset();
+  ++estimate_.attitude_resets;
+  latch(flag_attitude_reset);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+auto Estimator<Scalar, I, A, H>::attitude_at(TimeUs t, SensorStatus& st) -> Quat {
+  const long j = history_.at_or_after(t);
+  if (j <= 0) return attitude_.quaternion();
+  ++st.late;
+  return history_.back(std::size_t(j)).q;
+}
+
+}  // namespace heliest
