@@ -1,0 +1,179 @@
+#include "settings/keys.hpp"
+
+#include <cstring>
+
+#include "heliest/common/constants.hpp"
+
+namespace heliest::settings {
+namespace {
+
+// Where a key lives in Settings: a captureless lambda returning a reference to the member.
+#define HELIEST_REF(Type, path) Type([](Settings& s) -> auto& { return s.path; })
+#define REAL(path) HELIEST_REF(RealRef, path)
+#define TIME(path) HELIEST_REF(TimeRef, path)
+#define U16(path) HELIEST_REF(U16Ref, path)
+#define U32(path) HELIEST_REF(U32Ref, path)
+#define BOOL(path) HELIEST_REF(BoolRef, path)
+#define VEC3(path) HELIEST_REF(Vec3Ref, path)
+#define MAT3(path) HELIEST_REF(Mat3Ref, path)
+
+constexpr const char* kGate = "NIS threshold; <= 0 accepts every sample; not NaN";
+constexpr const char* kRotation =
+    "orthonormal (max |R^T R - I| <= [translation] orthonormal_tolerance), det +1; rows of 3 numbers";
+
+std::vector<Key> make_keys() {
+  const double d = deg;
+  std::vector<Key> k = {
+      // ---- [attitude]: AttitudeFilterConfig (checked by AttitudeFilter::validate)
+      {"attitude", "sigma_r", Part::attitude, REAL(estimator.attitude.sigma_r), "rad/s/sqrt(Hz)", "> 0, finite",
+       "gyro rate white noise (angle random walk), the paper's sigma_r", d, "deg/s/sqrt(Hz)"},
+      {"attitude", "sigma_w", Part::attitude, REAL(estimator.attitude.sigma_w), "rad/s/sqrt(s)", ">= 0, finite",
+       "gyro bias rate random walk, the paper's sigma_w", d, "deg/s/sqrt(s)"},
+      {"attitude", "sigma_inclinometer", Part::attitude, REAL(estimator.attitude.sigma_inclinometer), "rad",
+       "> 0, finite", "inclinometer noise per sample, each of roll and pitch", d, "deg"},
+      {"attitude", "sigma_compass", Part::attitude, REAL(estimator.attitude.sigma_compass), "rad", "> 0, finite",
+       "compass (yaw) noise per sample", d, "deg"},
+      {"attitude", "sigma_attitude", Part::attitude, REAL(estimator.attitude.sigma_attitude), "rad", "> 0, finite",
+       "noise per axis of a whole-attitude measurement", d, "deg"},
+      {"attitude", "gate_inclinometer", Part::attitude, REAL(estimator.attitude.gate_inclinometer), "1", kGate,
+       "chi-square gate on the inclinometers' NIS (2 dof; default 99.9 %)"},
+      {"attitude", "gate_compass", Part::attitude, REAL(estimator.attitude.gate_compass), "1", kGate,
+       "chi-square gate on the compass NIS (1 dof; default 99.9 %)"},
+      {"attitude", "gate_attitude", Part::attitude, REAL(estimator.attitude.gate_attitude), "1", kGate,
+       "chi-square gate on a whole-attitude NIS (3 dof; default 99.9 %)"},
+      {"attitude", "initial_sigma_attitude", Part::attitude, REAL(estimator.attitude.initial_sigma_attitude), "rad",
+       "> 0, finite", "initial attitude error sigma per axis, at alignment", d, "deg"},
+      {"attitude", "initial_sigma_bias", Part::attitude, REAL(estimator.attitude.initial_sigma_bias), "rad/s",
+       "> 0, finite", "initial gyro bias sigma per axis", d, "deg/s"},
+      {"attitude", "max_rate_norm", Part::attitude, REAL(estimator.attitude.max_rate_norm), "rad/s",
+       "> 0, finite, >= [estimator] gyro_range_per_axis",
+       "sanity limit on |omega| of one IMU sample (absurd input); not the per-axis range", d, "deg/s"},
+      {"attitude", "min_dt", Part::attitude, REAL(estimator.attitude.min_dt), "s", "> 0, < max_dt",
+       "shortest IMU interval the attitude filter accepts"},
+      {"attitude", "max_dt", Part::attitude, REAL(estimator.attitude.max_dt), "s", "> min_dt, finite",
+       "longest IMU interval the attitude filter accepts (longer: a gap)"},
+      {"attitude", "unit_tolerance", Part::attitude, REAL(estimator.attitude.unit_tolerance), "1", "> 0, finite",
+       "allowed | |q| - 1 | of a quaternion handed in"},
+
+      // ---- [translation]: TranslationFilterConfig (checked by TranslationFilter::set_config)
+      {"translation", "sigma_q", Part::translation, REAL(estimator.translation.sigma_q), "m/s/sqrt(s)",
+       "> 0, finite", "accelerometer velocity random walk, the paper's sigma_q (white acceleration noise)"},
+      {"translation", "sigma_gps", Part::translation, REAL(estimator.translation.sigma_gps), "m", "> 0, finite",
+       "GPS position noise per NED axis (the fallback when a fix carries no accuracy)"},
+      {"translation", "gravity", Part::translation, REAL(estimator.translation.gravity), "m/s^2", "finite",
+       "gravity in the navigation frame, down positive"},
+      {"translation", "gate_gps", Part::translation, REAL(estimator.translation.gate_gps), "1",
+       "NIS threshold; <= 0 accepts every fix; finite", "chi-square gate on the GPS NIS (3 dof; default 99.9 %)"},
+      {"translation", "initial_sigma_position", Part::translation,
+       REAL(estimator.translation.initial_sigma_position), "m", "> 0, finite",
+       "initial position error sigma per axis, at the first fix"},
+      {"translation", "initial_sigma_velocity", Part::translation,
+       REAL(estimator.translation.initial_sigma_velocity), "m/s", "> 0, finite",
+       "initial velocity error sigma per axis"},
+      {"translation", "fixed_gain", Part::translation, BOOL(estimator.translation.fixed_gain), "", "true or false",
+       "fixed-gain mode: no covariance propagation, every fix fused with the steady-state gain"},
+      {"translation", "gps_period", Part::translation, REAL(estimator.translation.gps_period), "s",
+       "> 0, finite, equal to [estimator] gps_period_us (within 1 us)",
+       "nominal interval between fixes, for the steady-state gain"},
+      {"translation", "min_dt", Part::translation, REAL(estimator.translation.min_dt), "s", "> 0, < max_dt",
+       "shortest IMU interval the translational filter accepts"},
+      {"translation", "max_dt", Part::translation, REAL(estimator.translation.max_dt), "s", "> min_dt, finite",
+       "longest IMU interval the translational filter accepts (longer: a gap)"},
+      {"translation", "max_specific_force", Part::translation, REAL(estimator.translation.max_specific_force),
+       "m/s^2", "> 0, finite, >= [estimator] accelerometer_range_per_axis",
+       "sanity limit on |specific force| of one sample (absurd input)", g0, "g"},
+      {"translation", "orthonormal_tolerance", Part::translation,
+       REAL(estimator.translation.orthonormal_tolerance), "1", "> 0, finite",
+       "allowed max |C^T C - I| of a rotation handed in (also the check of the rotations here)"},
+
+      // ---- [estimator]: EstimatorConfig (checked by heliest::validate(EstimatorConfig))
+      {"estimator", "imu_period_us", Part::estimator, TIME(estimator.imu_period_us), "us", "> 0",
+       "nominal IMU interval (a sample's dt of 0 means this)"},
+      {"estimator", "attitude_sensor_period_us", Part::estimator, TIME(estimator.attitude_sensor_period_us), "us",
+       "> 0", "nominal compass / inclinometer interval"},
+      {"estimator", "gps_period_us", Part::estimator, TIME(estimator.gps_period_us), "us",
+       "> 0, equal to [translation] gps_period", "nominal GPS interval"},
+      {"estimator", "max_latency_us", Part::estimator, TIME(estimator.max_latency_us), "us", ">= 0",
+       "how late an aiding sample may arrive and still be fused"},
+      {"estimator", "max_imu_gap_us", Part::estimator, TIME(estimator.max_imu_gap_us), "us", "> 0",
+       "a longer IMU gap re-initialises the estimator"},
+      {"estimator", "timeout_periods", Part::estimator, U32(estimator.timeout_periods), "1", "1 .. 4294967295",
+       "a sensor silent for this many nominal periods is reported timed out"},
+      {"estimator", "gyro_range_per_axis", Part::estimator, REAL(estimator.gyro_range_per_axis), "rad/s",
+       "> 0, finite", "gyro full scale per axis: a sample at or beyond it is saturated, rejected and bridged", d,
+       "deg/s"},
+      {"estimator", "accelerometer_range_per_axis", Part::estimator, REAL(estimator.accelerometer_range_per_axis),
+       "m/s^2", "> 0, finite", "accelerometer full scale per axis (saturation, as the gyro range)", g0, "g"},
+      {"estimator", "attitude_nis_limit", Part::estimator, REAL(estimator.attitude_nis_limit), "1",
+       "not NaN; <= 0: monitor off",
+       "divergence monitor: moving-average NIS per dof above which the attitude covariance is re-opened"},
+      {"estimator", "attitude_nis_window", Part::estimator, U16(estimator.attitude_nis_window), "1", "0 .. 64",
+       "divergence monitor: fused samples in the moving average"},
+      {"estimator", "check_integrity", Part::estimator, BOOL(estimator.check_integrity), "", "true or false",
+       "after every step check the quaternion norm and both covariances, and repair what fails"},
+  };
+  // ---- [health.*]: SensorHealthConfig per aiding sensor (checked by validate(EstimatorConfig))
+  struct Health {
+    const char* table;
+    U16Ref fail, recover, stuck;
+  };
+  const Health health[] = {
+      {"health.inclinometer", U16(estimator.inclinometer_health.fail_after_gated),
+       U16(estimator.inclinometer_health.recover_after), U16(estimator.inclinometer_health.stuck_after)},
+      {"health.compass", U16(estimator.compass_health.fail_after_gated), U16(estimator.compass_health.recover_after),
+       U16(estimator.compass_health.stuck_after)},
+      {"health.gps", U16(estimator.gps_health.fail_after_gated), U16(estimator.gps_health.recover_after),
+       U16(estimator.gps_health.stuck_after)},
+  };
+  for (const Health& h : health) {
+    k.push_back({h.table, "fail_after_gated", Part::estimator, h.fail, "1", "0 .. 65535; 0: never",
+                 "marked failed after this many consecutive samples rejected by the gate"});
+    k.push_back({h.table, "recover_after", Part::estimator, h.recover, "1", "1 .. 65535",
+                 "a failed sensor is trusted again after this many consecutive consistent samples"});
+    k.push_back({h.table, "stuck_after", Part::estimator, h.stuck, "1", "0 .. 65535; 0: no stuck detector",
+                 "marked stuck after this many consecutive samples equal to the previous one"});
+  }
+  // ---- [imu], [magnetometer]: io::SensorFrames (checked here; used by the raw inputs)
+  k.push_back({"imu", "rotation", Part::frames, MAT3(frames.imu_rotation), "1", kRotation,
+               "IMU sensor-to-body rotation R (v_body = R v_sensor), rows"});
+  k.push_back({"magnetometer", "rotation", Part::frames, MAT3(frames.magnetometer_rotation), "1", kRotation,
+               "magnetometer sensor-to-body rotation, rows"});
+  k.push_back({"magnetometer", "hard_iron", Part::frames, VEC3(frames.hard_iron), "gauss", "3 finite numbers",
+               "hard-iron offset, sensor axes, subtracted from the reading"});
+  k.push_back({"magnetometer", "soft_iron", Part::frames, MAT3(frames.soft_iron), "1",
+               "finite, determinant > 0; rows of 3 numbers",
+               "soft-iron correction matrix S: corrected = S (reading - hard_iron)"});
+  k.push_back({"magnetometer", "declination", Part::frames, REAL(frames.declination), "rad", "-pi .. pi",
+               "magnetic declination, east positive (true heading = magnetic heading + declination)", d, "deg"});
+  return k;
+}
+
+#undef HELIEST_REF
+#undef REAL
+#undef TIME
+#undef U16
+#undef U32
+#undef BOOL
+#undef VEC3
+#undef MAT3
+
+}  // namespace
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> k = make_keys();
+  return k;
+}
+
+std::vector<const char*> tables() {
+  std::vector<const char*> t;
+  for (const Key& k : keys()) {
+    bool seen = false;
+    for (const char* s : t) seen = seen || std::strcmp(s, k.table) == 0;
+    if (!seen) t.push_back(k.table);
+  }
+  return t;
+}
+
+std::string key_label(const Key& k) { return std::string("[") + k.table + "] " + k.name; }
+
+}  // namespace heliest::settings
