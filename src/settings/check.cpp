@@ -52,6 +52,13 @@ struct Context {
   const std::string& source;
   std::vector<Error>& errors;
 
+  bool has_error(const Assigned* a) const {
+    if (!a) return false;
+    const std::string label = key_label(*a->key);
+    for (const Error& e : errors)
+      if (e.key == label) return true;
+    return false;
+  }
   void add(const Assigned& a, const std::string& message) {
     errors.push_back({source, a.line, a.column, key_label(*a.key), message});
   }
@@ -99,7 +106,7 @@ void attribute(Part p, Context& c, const Settings& base) {
 
 // a <= b, or an error at whichever of the two keys the file set (a's first).
 void require_at_most(Context& c, const Assigned* a, const Assigned* b, double va, double vb, const std::string& why) {
-  if (va <= vb || (!a && !b)) return;
+  if (va <= vb || (!a && !b) || c.has_error(a) || c.has_error(b)) return;
   c.add(a ? *a : *b, why);
 }
 
@@ -138,7 +145,7 @@ void check_cross(Context& c) {
   {
     const Assigned* s = c.find("translation", "gps_period");
     const Assigned* us = c.find("estimator", "gps_period_us");
-    if ((s || us) && std::abs(e.translation.gps_period * 1e6 - double(e.gps_period_us)) > 1.0) {
+    if ((s || us) && !c.has_error(s) && !c.has_error(us) && std::abs(e.translation.gps_period * 1e6 - double(e.gps_period_us)) > 1.0) {
       const std::string both = "[translation] gps_period = " + format_real(e.translation.gps_period) +
                                " s and [estimator] gps_period_us = " + std::to_string(e.gps_period_us) +
                                " us disagree (set both to the GPS interval)";
@@ -167,7 +174,7 @@ void check(const Settings& merged, const Settings& base, const std::vector<Assig
   const std::size_t before = errors.size();
   for (Part p : {Part::attitude, Part::translation, Part::estimator}) attribute(p, c, base);
   check_frames(c);
-  if (errors.size() == before) check_cross(c);
+  check_cross(c);
   if (errors.size() != before) return;
   // The last word is the Estimator's own (everything above passed, so this should agree).
   const auto est = std::make_unique<Estimator<double>>(merged.estimator);

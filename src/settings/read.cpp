@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#define TOML_HEADER_ONLY 1  // the implementation compiled here (CMakeLists.txt)
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
 
@@ -93,9 +94,15 @@ std::string suggestion(const std::string& table, const std::string& name) {
 }
 
 std::string table_suggestion(const std::string& path) {
+  std::vector<std::string> candidates;
+  for (const char* t : tables()) {
+    const std::string table(t);
+    candidates.push_back(table);
+    if (const auto dot = table.find('.'); dot != std::string::npos) candidates.push_back(table.substr(0, dot));
+  }
   std::string best;
   std::size_t best_d = 3;
-  for (const char* t : tables()) {
+  for (const std::string& t : candidates) {
     const std::size_t d = edit_distance(path, t);
     if (d < best_d) best = t, best_d = d;
   }
@@ -183,9 +190,10 @@ bool assign(const Key& k, const toml::node& n, Settings& s, std::string& why) {
         } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
           return get_mat3(n, v, why);
         } else if constexpr (std::is_same_v<T, TimeUs>) {
-          if (!get_integer(n, v, std::numeric_limits<TimeUs>::min(), std::numeric_limits<TimeUs>::max(), why))
-            return why += " (microseconds, an integer)", false;
-          return true;
+          if (n.is_floating_point())
+            return why = "expected an integer number of microseconds, got a float (no decimal point or exponent)",
+                   false;
+          return get_integer(n, v, std::numeric_limits<TimeUs>::min(), std::numeric_limits<TimeUs>::max(), why);
         } else {
           return get_integer(n, v, std::int64_t(std::numeric_limits<T>::min()),
                              std::int64_t(std::numeric_limits<T>::max()), why);
@@ -231,7 +239,8 @@ struct Walker {
       }
       std::string why;
       if (!assign(*k, node, s, why)) {
-        error(node.source(), key_label(*k), why + (k->unit[0] ? std::string("; unit ") + k->unit : std::string()));
+        const bool has_unit = k->unit[0] && std::strcmp(k->unit, "1") != 0 && std::strcmp(k->unit, "us") != 0;
+        error(node.source(), key_label(*k), why + (has_unit ? std::string(" (unit: ") + k->unit + ")" : std::string()));
         continue;
       }
       set.push_back({k, std::int64_t(node.source().begin.line), std::int64_t(node.source().begin.column)});

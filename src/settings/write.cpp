@@ -16,6 +16,13 @@ std::string unit_text(const Key& k) {
   return k.unit;
 }
 
+// A markdown table cell: '|' escaped.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
 }  // namespace
 
 std::string write_toml(const Settings& s, const std::string& header) {
@@ -49,8 +56,8 @@ std::string reference_markdown() {
       std::string def = "`" + format_value(k, defaults) + "`";
       const std::string shown = format_display(k, defaults);
       if (!shown.empty()) def += " (" + shown + ")";
-      out << "| `" << k.name << "` | " << (k.unit[0] ? k.unit : "-") << " | " << def << " | " << k.range << " | "
-          << k.meaning << " |\n";
+      out << "| `" << k.name << "` | " << (k.unit[0] ? k.unit : "-") << " | " << cell(def) << " | " << cell(k.range)
+          << " | " << cell(k.meaning) << " |\n";
     }
   }
   return out.str();

@@ -26,6 +26,7 @@
 #include "io/estimate_csv.hpp"
 #include "io/estimator_loop.hpp"
 #include "io/origin.hpp"
+#include "settings/settings.hpp"
 
 namespace {
 
@@ -70,8 +71,9 @@ void print_sensor(std::ostream& out, const char* name, const SensorStatus& s) {
 }
 
 struct Options {
-  std::string can_if, log, csv, out_path, publish_if, publish_log, origin_text;
+  std::string can_if, log, csv, out_path, publish_if, publish_log, origin_text, config;
   double publish_rate = 10, idle_s = 0;
+  bool print_config = false;
 };
 
 }  // namespace
@@ -95,7 +97,27 @@ int main(int argc, char** argv) {
                                                 " (default: the first GPS fix)");
   app.add_option("--idle-timeout", o.idle_s, "live input: stop after S seconds without frames (0: never)")
       ->check(io::non_negative());
+  app.add_option("--config", o.config, "settings file (TOML; docs/settings.md): the Estimator's settings");
+  app.add_flag("--print-config", o.print_config,
+               "print the effective settings (the defaults merged with --config) as TOML and exit");
   if (const auto exit_status = io::parse_command_line(app, argc, argv)) return *exit_status;
+  settings::Settings config;
+  if (!o.config.empty()) {
+    const settings::ReadResult r = settings::read_file(o.config);
+    for (const settings::Error& e : r.errors) std::cerr << "heliest-run: " << settings::to_string(e) << "\n";
+    if (!r.ok()) {
+      std::cerr << "heliest-run: " << r.errors.size() << " error" << (r.errors.size() == 1 ? "" : "s")
+                << " in the settings; nothing run\n";
+      return 2;
+    }
+    config = r.settings;
+  }
+  if (o.print_config) {
+    std::cout << settings::write_toml(config, "heliest-run --print-config: the effective settings" +
+                                                  (o.config.empty() ? std::string(" (the defaults)")
+                                                                    : " (the defaults merged with " + o.config + ")"));
+    return 0;
+  }
   if (!o.can_if.empty() + !o.log.empty() + !o.csv.empty() != 1) {
     std::cerr << "heliest-run: give exactly one input: --can IFACE, --log FILE or --csv FILE\n" << app.help();
     return 2;
@@ -142,7 +164,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   if (!o.can_if.empty()) std::cerr << "heliest-run: listening on " << o.can_if << "\n";
 
-  Est est;
+  Est est(config.estimator);  // the settings were checked when read: config_status() is ok
   std::ofstream publish_file;
   std::optional<io::CandumpWriter> publish_log;
   if (!o.publish_log.empty()) {
