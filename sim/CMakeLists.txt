@@ -37,6 +37,11 @@ if(TARGET heliest::can_io)
   target_link_libraries(heliest-sim PRIVATE heliest_sim_capture)
   target_compile_definitions(heliest-sim PRIVATE HELIEST_SIM_CAPTURE=1)
 endif()
+# --config / --print-config read and write settings files: heliest::settings (src/settings/).
+if(TARGET heliest::settings)
+  target_link_libraries(heliest-sim PRIVATE heliest::settings)
+  target_compile_definitions(heliest-sim PRIVATE HELIEST_SIM_SETTINGS=1)
+endif()
 # The Monte Carlo of the paper's scenario (the accuracy and consistency tables of docs/results.md).
 add_executable(heliest-results app/heliest_results.cpp)
 target_link_libraries(heliest-results PRIVATE heliest::sim CLI11::CLI11 heliest_project_flags)

@@ -18,6 +18,9 @@
 #include "heliest_sim/faults.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
+#if HELIEST_SIM_SETTINGS
+#include "settings/settings.hpp"
+#endif
 
 using namespace heliest_sim;
 
@@ -135,6 +138,36 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (o.trim_speed) return print_trim(*o.trim_speed);
+#if HELIEST_SIM_SETTINGS
+  // The estimator's settings: the file's (merged on the library's defaults), kept apart from the
+  // simulated sensors' models (the options above set those).
+  if (!o.config.empty()) {
+    const heliest::settings::ReadResult r = heliest::settings::read_file(o.config);
+    for (const heliest::settings::Error& e : r.errors)
+      std::cerr << "heliest-sim: " << heliest::settings::to_string(e) << "\n";
+    if (!r.ok()) {
+      std::cerr << "heliest-sim: " << r.errors.size() << " error" << (r.errors.size() == 1 ? "" : "s")
+                << " in the settings; nothing run\n";
+      return 2;
+    }
+    o.scenario.estimator = r.settings.estimator;
+  }
+  if (o.print_config) {
+    heliest::settings::Settings s;
+    s.estimator = estimator_settings(o.scenario);
+    std::cout << heliest::settings::write_toml(
+        s, "heliest-sim --print-config: the estimator's effective settings (" +
+               (o.config.empty() ? std::string("matched to the simulated sensors")
+                                 : "the defaults merged with " + o.config) + ")");
+    return 0;
+  }
+#else
+  if (!o.config.empty() || o.print_config) {
+    std::cerr << "heliest-sim: --config and --print-config need the settings layer (configure with "
+                 "HELIEST_BUILD_TOOLS=ON)\n";
+    return 2;
+  }
+#endif
 
   const Model m;
   ScenarioRunner runner(m, o.scenario);

@@ -62,6 +62,7 @@ constexpr const char* kRun = "Scenario";
 constexpr const char* kSensors = "Sensors (sensors.hpp)";
 constexpr const char* kOutput = "Output";
 constexpr const char* kLong = "Long flights (guidance.hpp)";
+constexpr const char* kEstimator = "Estimator settings (docs/settings.md; apart from the sensor models above)";
 constexpr const char* kFaults = "Faults (faults.hpp; --fault repeats, as do 'fault = SPEC' lines)";
 
 const Spec kSpecs[] = {
@@ -168,6 +169,18 @@ const Spec kSpecs[] = {
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
        return integer(k, v, o.scenario.faults.can.seed, e);
      }},
+    {"config", "FILE", kEstimator,
+     "the library Estimator's settings (TOML settings file, as heliest-run --config) for --feedback estimator and "
+     "the observer; default: matched to the simulated sensors",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) { return text(k, v, o.config, e); },
+     true},
+    {"print-config", nullptr, kEstimator, "print the estimator's effective settings as TOML and exit",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       if (v == "true" || v == "1" || v == "yes") o.print_config = true;
+       else if (v == "false" || v == "0" || v == "no") o.print_config = false;
+       else return fail(e, k, v, "true/false");
+       return true;
+     }, true},
     {"out", "FILE", kOutput, "time series CSV (default '-': standard output)",
      [](const std::string&, const std::string& v, CliOptions& o, std::string&) {
        o.out = v;

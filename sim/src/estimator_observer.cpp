@@ -36,12 +36,10 @@ heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb) {
   return heliest::quaternion_from_euler(e).canonical();
 }
 
-namespace {
-
 // With a known start the initial covariance is that of a good ground alignment, not the library's
 // wide default (with which the first inclinometer sample would pull the attitude to its noise);
 // the gyro bias stays unknown.
-heliest::EstimatorConfig<double> config_for(const SensorConfig& sensors, Alignment align) {
+heliest::EstimatorConfig<double> estimator_config(const SensorConfig& sensors, Alignment align) {
   heliest::EstimatorConfig<double> c = estimator_config(sensors);
   if (align == Alignment::kTruth) {
     c.attitude.initial_sigma_attitude = 1e-3;   // rad
@@ -51,10 +49,11 @@ heliest::EstimatorConfig<double> config_for(const SensorConfig& sensors, Alignme
   return c;
 }
 
-}  // namespace
-
 EstimatorObserver::EstimatorObserver(const SensorConfig& sensors, Alignment align)
-    : estimator_(config_for(sensors, align)), align_(align) {}
+    : estimator_(estimator_config(sensors, align)), align_(align) {}
+
+EstimatorObserver::EstimatorObserver(const heliest::EstimatorConfig<double>& config, Alignment align)
+    : estimator_(config), align_(align) {}
 
 void EstimatorObserver::on_start(double, const RigidState& s) {
   if (align_ != Alignment::kTruth) return;

@@ -119,7 +119,13 @@ std::string validate(const ScenarioConfig& c) {
   if (!(std::abs(c.phi_cmd) <= 60 * heliest::deg)) e << "phi command beyond +-60 deg; ";
   if (!std::isfinite(c.psi_cmd) || !std::isfinite(c.h_cmd)) e << "psi/h commands must be finite; ";
   e << validate(c.guidance);
+  if (c.estimator && heliest::validate(*c.estimator) != heliest::Status::ok)
+    e << "the estimator settings are rejected by heliest::validate(EstimatorConfig); ";
   return e.str();
+}
+
+heliest::EstimatorConfig<double> estimator_settings(const ScenarioConfig& c) {
+  return c.estimator ? *c.estimator : estimator_config(c.sensors, c.alignment);
 }
 
 ScenarioRunner::ScenarioRunner(const Model& m, const ScenarioConfig& c) : m_(m), c_(c) {}
@@ -139,7 +145,7 @@ RunSummary ScenarioRunner::run() {
   TruthObserver truth_obs;
   RawSensorObserver raw_obs;
   // The library's Estimator runs beside every feedback source (fresh per run: runs are independent).
-  EstimatorObserver own_estimator(c_.sensors, c_.alignment);
+  EstimatorObserver own_estimator(estimator_settings(c_), c_.alignment);
   DeadReckoningObserver own_dead_reckoning(own_estimator);
   Observer* const estimator = estimator_ ? estimator_ : &own_estimator;
   Observer* const dead_reckoning = dead_reckoning_ ? dead_reckoning_ : &own_dead_reckoning;

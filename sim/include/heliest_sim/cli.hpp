@@ -26,6 +26,8 @@ struct CliOptions {
   std::string capture;               // candump capture of the sensor frames, empty: none
   std::string capture_interface = "can0";           // interface name written into the capture
   double origin_deg[3] = {34.0205, -118.2856, 60};  // GPS origin: lat, lon (deg), alt (m, WGS-84)
+  std::string config;         // --config FILE: the estimator's settings (TOML), read by the program
+  bool print_config = false;  // --print-config: print the estimator's effective settings and exit
   bool help = false;
 };
 

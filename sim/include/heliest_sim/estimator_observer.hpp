@@ -19,6 +19,9 @@ namespace heliest_sim {
 // nominal periods. A noise figure of zero in the simulation keeps the library's default (the filter
 // still needs positive noise).
 heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s);
+// What EstimatorObserver(sensors, align) runs with: estimator_config(s), and with a known start
+// (Alignment::kTruth) the initial covariance of a good ground alignment.
+heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s, Alignment align);
 
 // JPL quaternion (navigation to body, q4 scalar) of a simulator attitude.
 heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb);
@@ -26,6 +29,8 @@ heliest::Quaternion<double> jpl_quaternion(const Eigen::Quaterniond& q_nb);
 class EstimatorObserver final : public Observer {
  public:
   explicit EstimatorObserver(const SensorConfig& sensors, Alignment align = Alignment::kSensors);
+  // With given settings (heliest-sim --config): used as they are, whatever the start.
+  EstimatorObserver(const heliest::EstimatorConfig<double>& config, Alignment align);
 
   std::string name() const override { return "estimator"; }
   void on_start(double t, const RigidState& s) override;

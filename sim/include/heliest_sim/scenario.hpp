@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "heliest/estimator/estimator_config.hpp"
 #include "heliest_sim/accuracy.hpp"
 #include "heliest_sim/controller.hpp"
 #include "heliest_sim/guidance.hpp"
@@ -45,10 +46,16 @@ struct ScenarioConfig {
   // step (h stays h_cmd).
   GuidanceConfig guidance;
   FaultPlan faults;  // injected sensor and CAN faults (faults.hpp); none by default
+  // The library Estimator's settings (heliest-sim --config FILE), apart from the simulated sensors'
+  // models above; none: matched to the simulated sensors (estimator_config(sensors, alignment)).
+  std::optional<heliest::EstimatorConfig<double>> estimator;
 };
 
 // Empty when the configuration is possible; else what is wrong.
 std::string validate(const ScenarioConfig& c);
+
+// The settings the scenario's own Estimator runs with: c.estimator, else matched to the sensors.
+heliest::EstimatorConfig<double> estimator_settings(const ScenarioConfig& c);
 
 struct StepRecord {
   double t = 0;
