@@ -80,6 +80,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 // " (did you mean ...?)" for a name not in table: the nearest key of the same table within a
 // third of the name's length, or the same name in another table.
 std::string suggestion(const std::string& table, const std::string& name) {
+  for (const Key& k : keys())
+    if (name == k.name && table != k.table) return std::string(" (did you mean [") + k.table + "] " + k.name + "?)";
   const Key* best = nullptr;
   std::size_t best_d = std::max<std::size_t>(2, name.size() / 3) + 1;
   for (const Key& k : keys()) {
@@ -88,8 +90,6 @@ std::string suggestion(const std::string& table, const std::string& name) {
     if (d < best_d) best = &k, best_d = d;
   }
   if (best) return std::string(" (did you mean '") + best->name + "'?)";
-  for (const Key& k : keys())
-    if (name == k.name) return std::string(" (did you mean [") + k.table + "] " + k.name + "?)";
   return std::string();
 }
 

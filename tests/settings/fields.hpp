@@ -1,0 +1,116 @@
+#pragma once
+// The tests' own map of every settings key to its struct member, written by hand from the structs
+// (independent of src/settings/keys.cpp), and a count of an aggregate's members, so that a member
+// added to a struct without a key fails a test.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "settings/settings.hpp"
+
+namespace settings_test {
+
+using heliest::settings::Settings;
+
+enum class Kind { real, time_us, u16, u32, boolean, vec3, mat3 };
+
+struct Field {
+  const char* table;
+  const char* name;
+  Kind kind;
+  void* (*member)(Settings&);
+};
+
+#define F(table, name, kind, path) \
+  Field { table, name, Kind::kind, [](Settings& s) -> void* { return &s.path; } }
+
+inline const std::vector<Field>& fields() {
+  static const std::vector<Field> f = {
+      F("attitude", "sigma_r", real, estimator.attitude.sigma_r),
+      F("attitude", "sigma_w", real, estimator.attitude.sigma_w),
+      F("attitude", "sigma_inclinometer", real, estimator.attitude.sigma_inclinometer),
+      F("attitude", "sigma_compass", real, estimator.attitude.sigma_compass),
+      F("attitude", "sigma_attitude", real, estimator.attitude.sigma_attitude),
+      F("attitude", "gate_inclinometer", real, estimator.attitude.gate_inclinometer),
+      F("attitude", "gate_compass", real, estimator.attitude.gate_compass),
+      F("attitude", "gate_attitude", real, estimator.attitude.gate_attitude),
+      F("attitude", "initial_sigma_attitude", real, estimator.attitude.initial_sigma_attitude),
+      F("attitude", "initial_sigma_bias", real, estimator.attitude.initial_sigma_bias),
+      F("attitude", "max_rate_norm", real, estimator.attitude.max_rate_norm),
+      F("attitude", "min_dt", real, estimator.attitude.min_dt),
+      F("attitude", "max_dt", real, estimator.attitude.max_dt),
+      F("attitude", "unit_tolerance", real, estimator.attitude.unit_tolerance),
+      F("translation", "sigma_q", real, estimator.translation.sigma_q),
+      F("translation", "sigma_gps", real, estimator.translation.sigma_gps),
+      F("translation", "gravity", real, estimator.translation.gravity),
+      F("translation", "gate_gps", real, estimator.translation.gate_gps),
+      F("translation", "initial_sigma_position", real, estimator.translation.initial_sigma_position),
+      F("translation", "initial_sigma_velocity", real, estimator.translation.initial_sigma_velocity),
+      F("translation", "fixed_gain", boolean, estimator.translation.fixed_gain),
+      F("translation", "gps_period", real, estimator.translation.gps_period),
+      F("translation", "min_dt", real, estimator.translation.min_dt),
+      F("translation", "max_dt", real, estimator.translation.max_dt),
+      F("translation", "max_specific_force", real, estimator.translation.max_specific_force),
+      F("translation", "orthonormal_tolerance", real, estimator.translation.orthonormal_tolerance),
+      F("estimator", "imu_period_us", time_us, estimator.imu_period_us),
+      F("estimator", "attitude_sensor_period_us", time_us, estimator.attitude_sensor_period_us),
+      F("estimator", "gps_period_us", time_us, estimator.gps_period_us),
+      F("estimator", "max_latency_us", time_us, estimator.max_latency_us),
+      F("estimator", "max_imu_gap_us", time_us, estimator.max_imu_gap_us),
+      F("estimator", "timeout_periods", u32, estimator.timeout_periods),
+      F("estimator", "gyro_range_per_axis", real, estimator.gyro_range_per_axis),
+      F("estimator", "accelerometer_range_per_axis", real, estimator.accelerometer_range_per_axis),
+      F("estimator", "attitude_nis_limit", real, estimator.attitude_nis_limit),
+      F("estimator", "attitude_nis_window", u16, estimator.attitude_nis_window),
+      F("estimator", "check_integrity", boolean, estimator.check_integrity),
+      F("health.inclinometer", "fail_after_gated", u16, estimator.inclinometer_health.fail_after_gated),
+      F("health.inclinometer", "recover_after", u16, estimator.inclinometer_health.recover_after),
+      F("health.inclinometer", "stuck_after", u16, estimator.inclinometer_health.stuck_after),
+      F("health.compass", "fail_after_gated", u16, estimator.compass_health.fail_after_gated),
+      F("health.compass", "recover_after", u16, estimator.compass_health.recover_after),
+      F("health.compass", "stuck_after", u16, estimator.compass_health.stuck_after),
+      F("health.gps", "fail_after_gated", u16, estimator.gps_health.fail_after_gated),
+      F("health.gps", "recover_after", u16, estimator.gps_health.recover_after),
+      F("health.gps", "stuck_after", u16, estimator.gps_health.stuck_after),
+      F("imu", "rotation", mat3, frames.imu_rotation),
+      F("magnetometer", "rotation", mat3, frames.magnetometer_rotation),
+      F("magnetometer", "hard_iron", vec3, frames.hard_iron),
+      F("magnetometer", "soft_iron", mat3, frames.soft_iron),
+      F("magnetometer", "declination", real, frames.declination),
+  };
+  return f;
+}
+#undef F
+
+// Bitwise equality of one field in two Settings.
+bool same(const Field& f, const Settings& a, const Settings& b);
+// Every field of a and b equal (bitwise); on failure, the first that differs in *which.
+bool all_same(const Settings& a, const Settings& b, std::string* which = nullptr);
+
+// Members of an aggregate: the most initialisers T{...} accepts (each converts to anything).
+struct Anything {
+  template <typename T>
+  operator T() const;  // declared only: used in unevaluated contexts
+};
+template <typename T, typename... A>
+constexpr auto brace_init(int) -> decltype(T{std::declval<A>()...}, true) {
+  return true;
+}
+template <typename T, typename... A>
+constexpr bool brace_init(...) {
+  return false;
+}
+template <typename T, std::size_t... I>
+constexpr bool init_with(std::index_sequence<I...>) {
+  return brace_init<T, decltype((void)I, Anything{})...>(0);
+}
+template <typename T, std::size_t N = 0>
+constexpr std::size_t member_count() {
+  if constexpr (init_with<T>(std::make_index_sequence<N + 1>{})) return member_count<T, N + 1>();
+  else return N;
+}
+
+}  // namespace settings_test
