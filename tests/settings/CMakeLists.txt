@@ -4,7 +4,7 @@ if(NOT TARGET heliest::settings)
   return()
 endif()
 heliest_add_test(settings_test
-  SOURCES fields.cpp test_roundtrip.cpp test_errors.cpp
+  SOURCES fields.cpp test_roundtrip.cpp test_errors.cpp test_hostile.cpp
   LIBS heliest::settings
   LABELS settings)
 target_compile_definitions(settings_test PRIVATE HELIEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -95,6 +95,9 @@ struct Anything {
   template <typename T>
   operator T() const;  // declared only: used in unevaluated contexts
 };
+// Probing T{a, b} with fewer initialisers than members is the point: no warning for it.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 template <typename T, typename... A>
 constexpr auto brace_init(int) -> decltype(T{std::declval<A>()...}, true) {
   return true;
@@ -103,6 +106,7 @@ template <typename T, typename... A>
 constexpr bool brace_init(...) {
   return false;
 }
+#pragma GCC diagnostic pop
 template <typename T, std::size_t... I>
 constexpr bool init_with(std::index_sequence<I...>) {
   return brace_init<T, decltype((void)I, Anything{})...>(0);
