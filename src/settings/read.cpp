@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -270,15 +271,19 @@ ReadResult read_text(std::string_view text, const std::string& source, const Set
 }
 
 ReadResult read_file(const std::string& path, const Settings& base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  const auto fail = [&](const char* why) {
     ReadResult r;
     r.settings = base;
-    r.errors.push_back({path, 0, 0, "", "cannot open the settings file"});
+    r.errors.push_back({path, 0, 0, "", why});
     return r;
-  }
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return fail("is a directory, not a settings file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot open the settings file");
   std::ostringstream text;
   text << in.rdbuf();
+  if (in.bad()) return fail("cannot read the settings file");
   return read_text(text.str(), path, base);
 }
 

@@ -110,6 +110,10 @@ TEST(SettingsErrors, MissingFileNamed) {
   const hs::ReadResult r = hs::read_file("no-such-settings.toml");
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(hs::to_string(r.errors[0]), "no-such-settings.toml: cannot open the settings file");
+  // A directory opens as a stream that reads nothing: it must not pass for an empty file.
+  const hs::ReadResult dir = hs::read_file(HELIEST_SOURCE_DIR);
+  ASSERT_EQ(dir.errors.size(), 1u);
+  EXPECT_NE(dir.errors[0].message.find("is a directory"), std::string::npos);
 }
 
 TEST(SettingsErrors, ValidValuesAccepted) {
