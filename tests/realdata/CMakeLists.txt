@@ -1,0 +1,33 @@
+# The real-data tools (tools/heliest_tools: the importers, heliest-allan, heliest-magcal), tested
+# in Python with unittest from the build's virtual environment (tools/setup test makes it and sets
+# HELIEST_PYTHON). Tests on the public PX4 logs read them from HELIEST_REALDATA or
+# ../shared/realdata beside the source tree, and skip (exit 77) when neither exists.
+set(HELIEST_PYTHON "" CACHE FILEPATH "Python with the packages of tools/deps/python.txt (tools/setup test sets it)")
+if(NOT HELIEST_PYTHON)
+  message(WARNING "heliest: HELIEST_PYTHON not set, the real-data tools' tests are not registered "
+                  "(tools/setup test makes BUILD/venv and sets it)")
+  return()
+endif()
+
+# The static IMU record of the Allan test: the simulator's own sensor model (sim/).
+if(TARGET heliest::sim)
+  add_executable(heliest_sim_static_imu sim_static_imu.cpp)
+  target_link_libraries(heliest_sim_static_imu PRIVATE heliest::sim heliest_project_flags)
+endif()
+
+# heliest_add_python_test(NAME SCRIPT [ARGS...]): one unittest script, run from the source tree's
+# tests/realdata with the tools' package on the path; exit 77 is a skip.
+function(heliest_add_python_test name script)
+  add_test(NAME ${name} COMMAND ${HELIEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS realdata TIMEOUT 120 SKIP_RETURN_CODE 77
+    ENVIRONMENT "HELIEST_SOURCE_DIR=${PROJECT_SOURCE_DIR};HELIEST_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}")
+endfunction()
+
+heliest_add_python_test(realdata_formats test_formats.py)
+heliest_add_python_test(realdata_magcal test_magcal.py)
+heliest_add_python_test(realdata_ros2_import test_ros2_import.py)
+if(TARGET heliest_sim_static_imu)
+  heliest_add_python_test(realdata_allan test_allan.py $<TARGET_FILE:heliest_sim_static_imu>)
+endif()
+heliest_add_python_test(realdata_ulog_import test_ulog_import.py)
+heliest_add_python_test(realdata_real_logs test_real_logs.py)
