@@ -14,7 +14,8 @@ def _has(modules):
 def run(module, needs):
     if not _has(needs):
         root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-        candidates = [os.environ.get("HELIEST_PYTHON", ""), os.path.join(root, "build", "venv", "bin", "python")]
+        candidates = [os.environ.get("HELIEST_PYTHON", ""), os.path.join(root, "build", "venv", "bin", "python"),
+                      "/usr/bin/python3"]  # (Debian's, with python3-numpy and python3-scipy)
         for py in candidates:
             if py and os.path.isfile(py) and os.path.realpath(py) != os.path.realpath(sys.executable) \
                     and os.environ.get("HELIEST_TOOLS_REEXEC") != py:
