@@ -176,3 +176,42 @@ def read_sensor_csv(path, kinds=None):
             raise FormatError(f"{path}: '{k}' rows not time-ordered (row {i} of that kind goes back in time)")
         result[k] = {"time_us": t, **{c: np.asarray(v, dtype=float) for c, v in d.items()}}
     return result
+
+
+def read_reference_csv(path):
+    """({column: float array, "time_us": int64 array}, {"source": str, "origin": tuple or None});
+    empty fields are NaN. Raises FormatError naming the file, line and column."""
+    meta = {"source": None, "origin": None}
+    cols = {c: [] for c in REFERENCE_COLUMNS}
+    try:
+        f = open(path, newline="")
+    except OSError as e:
+        raise FormatError(f"{path}: cannot open: {e.strerror}") from None
+    with f:
+        first = f.readline().rstrip("\r\n")
+        if first != REFERENCE_MAGIC:
+            raise FormatError(f"{path}:1: not a heliest reference CSV version 1 (expected '{REFERENCE_MAGIC}')")
+        header = None
+        for lineno, line in enumerate(f, start=2):
+            line = line.rstrip("\r\n")
+            if line.startswith("#"):
+                words = line[1:].split()
+                if words[:1] == ["source"] and len(words) == 2:
+                    meta["source"] = words[1]
+                elif words[:1] == ["origin"] and len(words) == 4:
+                    meta["origin"] = tuple(_number(w, path, lineno, "origin") for w in words[1:])
+                continue
+            fields = line.split(",")
+            if header is None:
+                if fields != REFERENCE_COLUMNS:
+                    raise FormatError(f"{path}:{lineno}: header is not {','.join(REFERENCE_COLUMNS)}")
+                header = fields
+                continue
+            if len(fields) != len(REFERENCE_COLUMNS):
+                raise FormatError(f"{path}:{lineno}: {len(fields)} fields, the header has {len(REFERENCE_COLUMNS)}")
+            cols["time_us"].append(_number(fields[0], path, lineno, "time_us", integer=True))
+            for c, text in zip(REFERENCE_COLUMNS[1:], fields[1:]):
+                cols[c].append(math.nan if text == "" else _number(text, path, lineno, c))
+    out = {c: np.asarray(v, dtype=float) for c, v in cols.items()}
+    out["time_us"] = np.asarray(cols["time_us"], dtype=np.int64)
+    return out, meta

@@ -285,7 +285,7 @@ def main(argv=None):
     from pyulog import ULog  # noqa: PLC0415 (a clear error below if it is missing)
     try:
         ulog = ULog(args.log, TOPICS)
-    except (OSError, ValueError, IndexError, TypeError) as e:  # pyulog's errors on a file that is no ULog
+    except Exception as e:  # noqa: BLE001 (pyulog raises ULogException, struct.error, ValueError, ... on a file that is no ULog)
         print(f"{PROG}: {args.log}: cannot read as a ULog: {e}", file=sys.stderr)
         return 1
     present = sorted({d.name for d in ulog.data_list})
