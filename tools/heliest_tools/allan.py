@@ -19,10 +19,15 @@ AXES = ("gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z")
 MIN_CLUSTERS = 9  # the longest tau kept: n / m >= 9 (Allan deviation's relative error <= 25 %)
 
 
-def cluster_sizes(n, per_decade=8):
+TAU_MIN_S = 0.2  # default shortest tau fitted
+
+
+def cluster_sizes(n, mmin=1, per_decade=8):
     mmax = max(1, n // MIN_CLUSTERS)
-    m = np.unique(np.round(np.logspace(0, math.log10(mmax), int(per_decade * math.log10(mmax)) + 2)).astype(int))
-    return m[(m >= 1) & (m <= mmax)]
+    mmin = min(max(1, mmin), mmax)
+    count = int(per_decade * math.log10(mmax / mmin)) + 2
+    m = np.unique(np.round(np.logspace(math.log10(mmin), math.log10(mmax), count)).astype(int))
+    return m[(m >= mmin) & (m <= mmax)]
 
 
 def allan_deviation(x, period_s, m):
@@ -33,10 +38,12 @@ def allan_deviation(x, period_s, m):
     return np.asarray(taus), np.asarray(adev)
 
 
-def analyse(series, with_b=True):
-    """Per axis: taus, adev, the fit (N, B, K), its relative bounds, and whether K is identified."""
+def analyse(series, with_b=True, tau_min=TAU_MIN_S):
+    """Per axis: taus, adev, the fit (N, B, K), its relative bounds, and whether K is identified.
+    Only taus >= tau_min are fitted: an autopilot's IMU samples are low-pass filtered (PX4: a
+    cut-off of some tens of Hz) and carry vibration, so the shortest taus are not white noise."""
     n = series.gyro.shape[0]
-    m = cluster_sizes(n)
+    m = cluster_sizes(n, int(math.ceil(tau_min / series.period_s - 1e-6)))
     out = {}
     for i, name in enumerate(AXES):
         x = series.gyro[:, i] if i < 3 else series.accel[:, i - 3]
@@ -56,7 +63,8 @@ def _fmt(x):
 
 
 def report(series, res, path):
-    lines = [f"{PROG}: {path}: {series.note}"]
+    taus = res[AXES[0]]["taus"]
+    lines = [f"{PROG}: {path}: {series.note}; tau fitted {taus[0]:.3g} .. {taus[-1]:.3g} s"]
     lines.append(f"{'axis':<8} {'N':>11} {'+-%':>5} {'K':>11} {'+-%':>5} {'B':>11}  units")
     for name in AXES:
         r = res[name]
@@ -127,13 +135,18 @@ def main(argv=None):
     ap.add_argument("--end", type=float, help="use rows up to this many seconds after the first")
     ap.add_argument("--rest", action="store_true", help="use the longest stretch at rest (1-s windows)")
     ap.add_argument("--no-bias-instability", action="store_true", help="fit N and K only")
+    ap.add_argument("--tau-min", type=float, default=TAU_MIN_S,
+                    help=f"shortest tau fitted, s (default {TAU_MIN_S}: above the IMU's own filtering)")
     args = ap.parse_args(argv)
     try:
         series = select(args.csv, args.start, args.end, args.rest)
     except FormatError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 1
-    res = analyse(series, not args.no_bias_instability)
+    if not args.tau_min >= 0:
+        print(f"{PROG}: --tau-min must be >= 0", file=sys.stderr)
+        return 1
+    res = analyse(series, not args.no_bias_instability, args.tau_min)
     print(report(series, res, args.csv))
     if args.plot:
         plot(res, args.plot, args.csv.rsplit("/", 1)[-1])
