@@ -149,7 +149,11 @@ def main(argv=None):
     res = analyse(series, not args.no_bias_instability, args.tau_min)
     print(report(series, res, args.csv))
     if args.plot:
-        plot(res, args.plot, args.csv.rsplit("/", 1)[-1])
+        try:
+            plot(res, args.plot, args.csv.rsplit("/", 1)[-1])
+        except OSError as e:
+            print(f"{PROG}: cannot write {args.plot}: {e.strerror}", file=sys.stderr)
+            return 1
     if args.toml:
         print(toml_snippet(series, res, args.csv))
     return 0

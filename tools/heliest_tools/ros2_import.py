@@ -81,7 +81,7 @@ def pick(types, wanted, given, what):
     return found[0] if found else None
 
 
-def main(argv=None):
+def _main(argv=None):
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     ap.add_argument("bag", help="ROS 2 bag directory (or file)")
     ap.add_argument("out_stem")
@@ -181,6 +181,14 @@ def main(argv=None):
     report_holes(summary, PROG)
     print(format_summary(summary), file=sys.stderr)
     return 0
+
+
+def main(argv=None):
+    try:
+        return _main(argv)
+    except OSError as e:  # an output file that cannot be written
+        print(f"{PROG}: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -272,7 +272,7 @@ def estimator_source(params):
     return "px4-ekf2"
 
 
-def main(argv=None):
+def _main(argv=None):
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     ap.add_argument("log", help="PX4 ULog file (.ulg)")
     ap.add_argument("out_stem", help="writes OUT_STEM.csv, OUT_STEM.reference.csv (and OUT_STEM.groundtruth.csv)")
@@ -345,6 +345,14 @@ def main(argv=None):
         with open(args.summary, "w") as f:
             f.write(text + "\n")
     return 0
+
+
+def main(argv=None):
+    try:
+        return _main(argv)
+    except OSError as e:  # an output file that cannot be written
+        print(f"{PROG}: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
