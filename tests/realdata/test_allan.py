@@ -11,6 +11,7 @@ this seed; the seed is fixed, so the result is deterministic."""
 import os
 import subprocess
 import sys
+import tomllib
 
 import numpy as np
 
@@ -83,11 +84,10 @@ class AllanOnSimulatedImu(unittest.TestCase):
                               "--no-bias-instability"], check=True, capture_output=True, text=True).stdout
         self.assertIn("[attitude]", out)
         self.assertIn("[translation]", out)
-        vals = {}
-        for line in out.splitlines():
-            if "=" in line and line.split("=")[0].strip() in ("sigma_r", "sigma_w", "sigma_q"):
-                k, v = line.split("#")[0].split("=")
-                vals[k.strip()] = float(v)
+        # the snippet is TOML with the settings' tables and keys
+        snippet = tomllib.loads(out[out.index("# heliest-allan:"):])
+        vals = {**snippet["attitude"], **snippet["translation"]}
+        self.assertEqual(sorted(vals), ["sigma_q", "sigma_r", "sigma_w"])
         self.assertAlmostEqual(vals["sigma_r"] / SIGMA_R, 1, delta=0.02)
         self.assertAlmostEqual(vals["sigma_w"] / SIGMA_W, 1, delta=0.5)
         self.assertAlmostEqual(vals["sigma_q"] / SIGMA_Q, 1, delta=0.02)

@@ -11,6 +11,7 @@ for that and a false-alarm rate of 6e-7 per figure under the normal approximatio
 import os
 import subprocess
 import sys
+import tomllib
 import unittest
 
 import numpy as np
@@ -84,9 +85,9 @@ class MagcalOnSimulatedReadings(unittest.TestCase):
         self.assertGreater(before, 10 * after)
         cov = float(out.split("coverage: ")[1].split(" %")[0]) / 100
         self.assertGreater(cov, 0.95)  # 2000 uniform directions reach all 100 cells
-        toml = out[out.index("[magnetometer]"):]
-        hard = np.array(eval(toml.split("hard_iron = ")[1].split("  #")[0]))  # noqa: S307 (a list literal)
-        soft = np.array(eval(toml.split("soft_iron = ")[1].split("  #")[0]))  # noqa: S307
+        snippet = tomllib.loads(out[out.index("# heliest-magcal:"):])["magnetometer"]
+        hard, soft = np.array(snippet["hard_iron"]), np.array(snippet["soft_iron"])
+        self.assertEqual(soft.shape, (3, 3))
         b, w, _ = calibrate(m, F)
         np.testing.assert_allclose(hard, b, rtol=1e-5, atol=1e-6)
         np.testing.assert_allclose(soft, w, rtol=1e-5, atol=1e-6)
