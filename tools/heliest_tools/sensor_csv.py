@@ -1,6 +1,6 @@
-"""The sensor CSV version 2 and the reference CSV (formats: docs/tools-real-data.md), written by
-the importers and read by heliest-allan and heliest-magcal. The C++ side has its own reader
-(src/can/sensor_csv.*); this is the Python one."""
+"""The sensor CSV version 2 and the reference CSV version 1 (the formats agreed in issue 12; the C++
+reader and writer are src/can/sensor_csv.*), written by the importers and read by heliest-allan and
+heliest-magcal: this is the Python side."""
 import csv
 import math
 

@@ -113,8 +113,8 @@ def imu_block(d, imu_kind):
     return ("imu_rate", t, cols), t, note
 
 
-def mag_block(ulog, combined):
-    for name in MAG_TOPICS:
+def mag_block(ulog, combined, only=None):
+    for name in MAG_TOPICS if only is None else (only,):
         d = _topic(ulog, name)
         if d is None:
             continue
@@ -123,6 +123,8 @@ def mag_block(ulog, combined):
         t = _valid_time(d)
         idx = _increasing(t, name)
         return name, ("magnetometer", t[idx], {f"mag_{a}_gauss": v[idx, i] for i, a in enumerate("xyz")})
+    if only is not None:
+        return None, None
     # Old PX4 (sample.ulg) logs the magnetometer inside sensor_combined, each sample repeated until
     # the next one arrives: its own time stamps are timestamp + magnetometer_timestamp_relative.
     if combined is not None and "magnetometer_ga[0]" in combined:
@@ -279,6 +281,9 @@ def _main(argv=None):
     ap.add_argument("--imu-kind", choices=("auto", "imu", "imu_rate"), default="auto",
                     help="increments over PX4's integration intervals (imu) or mean rates (imu_rate); "
                          "auto: imu unless the log is decimated")
+    ap.add_argument("--mag-topic", choices=MAG_TOPICS,
+                    help="vehicle_magnetometer (PX4's calibrated, body axes; the default when logged) or sensor_mag "
+                         "(the raw readings, to calibrate with heliest-magcal)")
     ap.add_argument("--summary", help="also write the per-topic summary to this file")
     args = ap.parse_args(argv)
 
@@ -298,8 +303,10 @@ def _main(argv=None):
     imu, t_imu, imu_note = imu_block(combined, args.imu_kind)
     blocks = [imu]
     summary = [topic_summary(IMU_TOPIC, t_imu)]
-    mag_name, mag = mag_block(ulog, combined)
-    if mag is None:
+    mag_name, mag = mag_block(ulog, combined, args.mag_topic)
+    if mag is None and args.mag_topic:
+        warn(f"{args.log}: no '{args.mag_topic}' topic: no magnetometer rows")
+    elif mag is None:
         warn(f"{args.log}: no magnetometer (none of {', '.join(MAG_TOPICS)}, nor magnetometer_ga in {IMU_TOPIC})")
     else:
         blocks.append(mag)
