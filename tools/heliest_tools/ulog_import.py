@@ -158,8 +158,8 @@ def gps_block(ulog):
         for c in ("h_acc_m", "v_acc_m", "vel_acc_mps"):
             cols[c] = np.where(cols[c] > 0, cols[c], np.nan)
         geoid = alt_e - alt_msl
-        return name, ("gps", t[idx], cols), float(np.median(geoid)) if geoid.size else 0.0
-    return None, None, 0.0
+        return name, ("gps", t[idx], cols), float(np.median(geoid)) if geoid.size else None
+    return None, None, None
 
 
 def _segments(t, counters):
@@ -197,6 +197,10 @@ def _origin(d, geoid):
     if np.ptp(lat) > 1e-9 or np.ptp(lon) > 1e-9:
         warn("vehicle_local_position: the origin moved during the log; the last one written")
     # ref_alt is AMSL; the sensor CSV's heights are ellipsoidal: add the receiver's geoid height.
+    if geoid is None:
+        warn("vehicle_local_position has a global origin but the log no GPS: the origin's height is AMSL "
+             "(no geoid height to make it ellipsoidal)")
+        return lat[-1], lon[-1], alt[-1]
     return lat[-1], lon[-1], alt[-1] + geoid
 
 
