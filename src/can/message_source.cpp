@@ -113,13 +113,22 @@ class CsvSource : public FileSource<SensorCsvReader> {
  public:
   explicit CsvSource(std::ifstream in) : FileSource(std::move(in)) { stats_.unit = "rows"; }
   SourceStatus next(Sample& out) override {
-    can::AnyMessage m;
-    while (reader_.next(m)) {
-      ++stats_.frames_read;
-      const can::TimeCheck c = mon_.check(m, &out.time_us);
-      stats_.time = mon_.stats();
-      if (c == can::TimeCheck::kBackwards || c == can::TimeCheck::kRepeated) continue;
-      out.message = m;
+    SensorRecord r;
+    while (reader_.next(r)) {
+      if (reader_.version() == 1) {
+        ++stats_.frames_read;
+        const can::TimeCheck c = mon_.check(r.message, &out.time_us);
+        stats_.time = mon_.stats();
+        if (c == can::TimeCheck::kBackwards || c == can::TimeCheck::kRepeated) continue;
+      } else {
+        // Rows, not records: a gps row gives its accuracy and velocity records before its fix.
+        if (!std::holds_alternative<can::GpsAccuracy>(r.message) && !std::holds_alternative<can::GpsVelocity>(r.message))
+          ++stats_.frames_read;
+        ++stats_.time.accepted;
+        out.time_us = r.time_us;
+      }
+      out.message = r.message;
+      out.dt_s = r.dt_s;
       out.receive_us = 0;
       return SourceStatus::kSample;
     }
@@ -129,6 +138,10 @@ class CsvSource : public FileSource<SensorCsvReader> {
       return SourceStatus::kFailed;
     }
     return SourceStatus::kEnd;
+  }
+  std::optional<std::array<double, 3>> origin_deg() override {
+    reader_.read_header();
+    return reader_.origin_deg();
   }
 };
 

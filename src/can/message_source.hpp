@@ -3,7 +3,9 @@
 // sensor CSV. Each yields decoded messages in arrival order with their time tags checked
 // (TimeTagMonitor), and keeps the counts a program reports at exit: frames read, decoded, rejected
 // by reason, lines skipped, samples dropped, kernel drops, error frames.
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -21,6 +23,7 @@ struct Sample {
   can::AnyMessage message;
   TimeUs time_us = 0;     // the message's time tag, unwrapped across GPS week rollovers
   TimeUs receive_us = 0;  // kernel receive time (live), log timestamp (capture), 0 (CSV)
+  double dt_s = 0;        // an increment's own interval (sensor CSV version 2 imu rows); 0: from the time tags
 };
 
 struct SourceStats {
@@ -49,6 +52,8 @@ class MessageSource {
   virtual SourceStatus next(Sample& out) = 0;
   virtual const SourceStats& stats() = 0;
   const std::string& error() const { return error_; }
+  // The NED origin the input names (a sensor CSV version 2 "# origin" line: degrees, degrees, m).
+  virtual std::optional<std::array<double, 3>> origin_deg() { return std::nullopt; }
 
  protected:
   std::string error_;
@@ -61,6 +66,9 @@ std::unique_ptr<MessageSource> open_capture(const std::string& path, std::string
 std::unique_ptr<MessageSource> open_capture_stream(std::istream& in);
 std::unique_ptr<MessageSource> open_interface(const std::string& interface, int idle_timeout_ms,
                                               std::string* why, const SocketOptions& options = {});
+// A sensor CSV, version 1 or 2 (can/sensor_csv.hpp). Version 1's time tags are checked like a
+// capture's (TimeTagMonitor); version 2's time_us is taken as it is (any epoch), its order per kind
+// checked by the reader, which reports a row out of order with its line and skips it.
 std::unique_ptr<MessageSource> open_sensor_csv(const std::string& path, std::string* why);
 
 // The exit summary: one line per group of counts, then the skipped lines with their numbers.

@@ -8,16 +8,8 @@
 #include "heliest_support/parse.hpp"  // the one number parser
 
 namespace heliest::io {
-namespace {
 
-enum Col {
-  kTime, kKind, kDthX, kDthY, kDthZ, kDvX, kDvY, kDvZ, kYaw, kRoll, kPitch, kLat, kLon, kAlt,
-  kQuality, kSats, kCols
-};
-const char* const kNames[kCols] = {
-    "time_tag_s", "kind", "dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad", "dv_x_mps", "dv_y_mps",
-    "dv_z_mps", "yaw_rad", "roll_rad", "pitch_rad", "lat_rad", "lon_rad", "alt_m", "fix_quality",
-    "satellites"};
+namespace sensor_csv_detail {
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells(1);
@@ -32,6 +24,25 @@ std::vector<std::string> split(const std::string& line) {
   }
   return cells;
 }
+
+bool blank_or_comment(const std::string& line) {
+  return line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos;
+}
+
+}  // namespace sensor_csv_detail
+
+namespace {
+using sensor_csv_detail::blank_or_comment;
+using sensor_csv_detail::split;
+
+enum Col {
+  kTime, kKind, kDthX, kDthY, kDthZ, kDvX, kDvY, kDvZ, kYaw, kRoll, kPitch, kLat, kLon, kAlt,
+  kQuality, kSats, kCols
+};
+const char* const kNames[kCols] = {
+    "time_tag_s", "kind", "dtheta_x_rad", "dtheta_y_rad", "dtheta_z_rad", "dv_x_mps", "dv_y_mps",
+    "dv_z_mps", "yaw_rad", "roll_rad", "pitch_rad", "lat_rad", "lon_rad", "alt_m", "fix_quality",
+    "satellites"};
 
 std::string cell17(double v) {
   char b[32];
@@ -89,24 +100,32 @@ void SensorCsvReader::error(const std::string& why) {
 }
 
 bool SensorCsvReader::read_header() {
+  if (header_read_) return header_ok_;
   header_read_ = true;
   std::string line;
+  bool first = true;
   while (std::getline(in_, line)) {
     ++line_;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto cells = split(line);
-    column_of_.assign(kCols, -1);
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      for (int c = 0; c < kCols; ++c)
-        if (cells[i] == kNames[c]) column_of_[static_cast<std::size_t>(c)] = static_cast<int>(i);
-    std::string missing;
-    for (int c = 0; c < kCols; ++c)
-      if (column_of_[static_cast<std::size_t>(c)] < 0) missing += std::string(missing.empty() ? "" : ", ") + kNames[c];
-    if (!missing.empty()) {
-      error("header lacks the column(s) " + missing + " (the header is: " + kSensorCsvHeader + ")");
-      return false;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (first && line.rfind("# heliest-sensor-csv", 0) == 0) {
+      first = false;
+      if (line != kSensorCsvV2Magic) {
+        error("column 1: unsupported version line '" + line.substr(0, 60) + "' (this reader knows version 2, '" +
+              kSensorCsvV2Magic + "', and version 1, which has no version line)");
+        return false;
+      }
+      version_ = 2;
+      continue;
     }
-    return header_ok_ = true;
+    first = false;
+    if (line[0] == '#') {
+      if (version_ == 2) comment_v2(line);
+      continue;
+    }
+    const auto cells = split(line);
+    if (version_ == 2) return header_ok_ = header_v2(cells);
+    return header_ok_ = header_v1(cells);
   }
   // Not a malformed line (there is none): the input as a whole lacks its header.
   if (errors_.size() < keep_)
@@ -115,7 +134,31 @@ bool SensorCsvReader::read_header() {
   return false;
 }
 
-bool SensorCsvReader::parse_row(const std::string& line, can::AnyMessage& out, std::string& why) const {
+bool SensorCsvReader::header_v1(const std::vector<std::string>& cells) {
+  column_of_.assign(kCols, -1);
+  bool v2_names = false;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells[i] == "time_us") v2_names = true;
+    for (int c = 0; c < kCols; ++c)
+      if (cells[i] == kNames[c]) column_of_[static_cast<std::size_t>(c)] = static_cast<int>(i);
+  }
+  if (v2_names && column_of_[kTime] < 0) {
+    error(std::string("header has time_us, a version 2 column, but the file does not start with the version line '") +
+          kSensorCsvV2Magic + "'");
+    return false;
+  }
+  std::string missing;
+  for (int c = 0; c < kCols; ++c)
+    if (column_of_[static_cast<std::size_t>(c)] < 0) missing += std::string(missing.empty() ? "" : ", ") + kNames[c];
+  if (!missing.empty()) {
+    error("header lacks the column(s) " + missing + " (the header is: " + kSensorCsvHeader + ")");
+    return false;
+  }
+  version_ = 1;
+  return true;
+}
+
+bool SensorCsvReader::parse_row_v1(const std::string& line, can::AnyMessage& out, std::string& why) const {
   const auto cells = split(line);
   auto cell = [&](int c) -> const std::string& {
     static const std::string empty;
@@ -181,20 +224,44 @@ bool SensorCsvReader::parse_row(const std::string& line, can::AnyMessage& out, s
   return true;
 }
 
-bool SensorCsvReader::next(can::AnyMessage& out) {
-  if (!header_read_ && !read_header()) return false;
-  if (!header_ok_) return false;
+bool SensorCsvReader::next(SensorRecord& out) {
+  if (pending_next_ < pending_n_) {
+    out = pending_[pending_next_++];
+    return true;
+  }
+  if (!read_header()) return false;
   std::string line, why;
   while (std::getline(in_, line)) {
     ++line_;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    if (parse_row(line, out, why)) {
+    if (blank_or_comment(line)) continue;
+    if (version_ == 1) {
+      can::AnyMessage m;
+      if (parse_row_v1(line, m, why)) {
+        ++rows_;
+        out = SensorRecord{};
+        out.message = m;
+        out.line = line_;
+        std::visit([&](const auto& x) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(x)>, std::monostate>) out.time_us = x.time_tag.to_us();
+        }, m);
+        return true;
+      }
+    } else if (parse_row_v2(split(line), why)) {
       ++rows_;
+      pending_next_ = 1;
+      out = pending_[0];
       return true;
     }
     error(why);
   }
   return false;
+}
+
+bool SensorCsvReader::next(can::AnyMessage& out) {
+  SensorRecord r;
+  if (!next(r)) return false;
+  out = r.message;
+  return true;
 }
 
 }  // namespace heliest::io

@@ -32,9 +32,10 @@ class EstimatorLoop {
 
   // csv: where estimate rows go (nullptr: none; the header is the caller's, estimate_csv_header()).
   // send: publishes a 3501 frame (empty: no 3501), at publish_rate_hz while navigating.
+  // frames: the sensors' rotations and the magnetometer's calibration (settings' [imu], [magnetometer]).
   EstimatorLoop(Est& est, std::optional<Geodetic> origin, std::ostream* csv = nullptr, Send send = {},
-                double publish_rate_hz = 10)
-      : est_(est), input_(origin), csv_(csv), send_(std::move(send)),
+                double publish_rate_hz = 10, const SensorFrames& frames = {})
+      : est_(est), input_(origin, frames), csv_(csv), send_(std::move(send)),
         publish_period_us_(publish_rate_hz > 0 ? std::max<TimeUs>(1, from_seconds(1.0 / publish_rate_hz)) : 0) {}
 
   // One sample from a MessageSource. Returns what it was.
@@ -43,7 +44,7 @@ class EstimatorLoop {
       ++before_zero_;
       return InputKind::kNotInput;
     }
-    const InputKind kind = input_.push(est_, s.message, s.time_us);
+    const InputKind kind = input_.push(est_, s.message, s.time_us, s.dt_s);
     if (!have_time_ || s.time_us > latest_us_) latest_us_ = s.time_us, have_time_ = true;
     if (kind == InputKind::kImu) {
       // The loop's step for heliest-run and heliest-soak: one per increment, at the latest time

@@ -163,6 +163,59 @@ TEST(CanCodec, ValuesRoundTripWithinHalfAnLsbOverEachFieldsRange) {
   check_values<SystemStatus>([](auto& m) -> double& { return m.velocity_error; }, -1024, 1024 - lsb10, lsb10, "verr");
 }
 
+// The raw inputs' scalings (issue 12): a 16 g accelerometer, a 2000 deg/s gyro and a +-16 gauss
+// magnetometer fit without saturating, and every value comes back within half an LSB.
+TEST(CanCodec, RawSensorFieldsRoundTripWithinHalfAnLsbOverTheirSensorsRanges) {
+  const double lsb4 = std::ldexp(1.0, 4 - 31), lsb6 = std::ldexp(1.0, 6 - 31), lsb8 = std::ldexp(1.0, 8 - 31);
+  const double lsb10 = std::ldexp(1.0, -21), lsb15 = std::ldexp(1.0, -16);
+  const double g16 = 16 * 9.80665, dps2000 = 2000 * pi / 180;
+  check_values<AccelerometerVector>([](auto& m) -> double& { return m.specific_force[0]; }, -g16, g16, lsb8, "accel");
+  check_values<MagnetometerVector>([](auto& m) -> double& { return m.field[2]; }, -16, 16 - lsb4, lsb4, "mag");
+  check_values<GpsAccuracy>([](auto& m) -> double& { return m.horizontal; }, 0, 1000, lsb15, "h acc");
+  check_values<GpsAccuracy>([](auto& m) -> double& { return m.vertical; }, 0, 1000, lsb15, "v acc");
+  check_values<GpsVelocity>([](auto& m) -> double& { return m.velocity_down; }, -500, 500, lsb10, "vd");
+  check_values<GpsVelocity>([](auto& m) -> double& { return m.accuracy; }, 0, 100, lsb10, "vel acc");
+  check_values<ImuRate>([](auto& m) -> double& { return m.rate[1]; }, -dps2000, dps2000, lsb6, "gyro");
+  check_values<ImuRate>([](auto& m) -> double& { return m.specific_force[2]; }, -g16, g16, lsb8, "imu accel");
+}
+
+// Each raw field at the word docs/can-frames.md gives it (byte 10 + 2 x (word - 6)), as the count
+// derived by hand from its F@S scaling (LSB 2^(S-31)).
+TEST(CanCodec, RawSensorFieldsSitAtTheirDocumentedWords) {
+  Frame f;
+  AccelerometerVector a;
+  a.specific_force[1] = -9.75;  // F@8: -9.75 x 2^23
+  ASSERT_EQ(encode(a, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x102U);
+  EXPECT_EQ(test::le_i32(f, 22), -81788928);  // words 12-13
+  MagnetometerVector m;
+  m.field[0] = 0.5;  // F@4: 0.5 x 2^27
+  ASSERT_EQ(encode(m, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x103U);
+  EXPECT_EQ(test::le_i32(f, 18), 67108864);  // words 10-11
+  GpsAccuracy acc;
+  acc.horizontal = 2.5;  // F@15: 2.5 x 2^16
+  acc.vertical = 7.0;
+  ASSERT_EQ(encode(acc, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x106U);
+  EXPECT_EQ(test::le_i32(f, 18), 163840);
+  EXPECT_EQ(test::le_i32(f, 22), 458752);
+  GpsVelocity v;
+  v.velocity_down = -1.25;  // F@10: -1.25 x 2^21
+  v.accuracy = 0.5;
+  ASSERT_EQ(encode(v, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x107U);
+  EXPECT_EQ(test::le_i32(f, 26), -2621440);  // words 14-15
+  EXPECT_EQ(test::le_i32(f, 30), 1048576);   // words 16-17
+  ImuRate r;
+  r.rate[2] = 32.0;            // F@6: 32 x 2^25 = 2^30
+  r.specific_force[0] = 1.0;   // F@8: 2^23
+  ASSERT_EQ(encode(r, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x101U);
+  EXPECT_EQ(test::le_i32(f, 26), 1073741824);  // words 14-15
+  EXPECT_EQ(test::le_i32(f, 30), 8388608);     // words 16-17
+}
+
 TEST(CanCodec, TimeTagSecondsRoundTripWithinHalfAnLsb) {
   heliest_support::Rng rng(5);
   const auto u = [&](heliest_support::Rng& g) { return g.uniform(-1048576.0, 1048576.0); };

@@ -71,6 +71,9 @@ inline const std::vector<MessageFacts>& all_messages() {
   static const std::vector<MessageFacts> m = {
       {0x100, 3502, 16, 48}, {0x108, 4001, 8, 32}, {0x109, 4000, 6, 24},
       {0x10A, 4002, 12, 48}, {0x110, 3500, 16, 48}, {0x120, 3501, 22, 64},
+      // issue 12's raw inputs: 10 + 2 x words + 2 bytes, padded to the next CAN FD length.
+      {0x101, 4007, 16, 48}, {0x102, 4003, 10, 32}, {0x103, 4004, 10, 32},
+      {0x106, 4005, 8, 32}, {0x107, 4006, 12, 48},
   };
   return m;
 }

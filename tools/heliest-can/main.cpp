@@ -47,7 +47,12 @@ const char* kColumns =
     "# NavSolution,time_tag_s,lat_rad,lon_rad,alt_m,v_north_mps,v_east_mps,v_up_mps,pitch_rad,roll_rad,heading_rad\n"
     "# CompassYaw,time_tag_s,yaw_rad\n"
     "# Inclinometers,time_tag_s,roll_rad,pitch_rad\n"
-    "# GpsFix,time_tag_s,lat_rad,lon_rad,alt_m,quality,satellites\n";
+    "# GpsFix,time_tag_s,lat_rad,lon_rad,alt_m,quality,satellites\n"
+    "# AccelerometerVector,time_tag_s,accel_x_mps2,accel_y_mps2,accel_z_mps2\n"
+    "# MagnetometerVector,time_tag_s,mag_x_gauss,mag_y_gauss,mag_z_gauss\n"
+    "# GpsAccuracy,time_tag_s,h_acc_m,v_acc_m\n"
+    "# GpsVelocity,time_tag_s,vn_mps,ve_mps,vd_mps,vel_acc_mps\n"
+    "# ImuRate,time_tag_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,accel_x_mps2,accel_y_mps2,accel_z_mps2\n";
 
 struct Row {
   std::string s;
@@ -88,6 +93,18 @@ std::string csv_row(const can::AnyMessage& any) {
       for (double v : {m.latitude, m.longitude, m.altitude}) r.add(v);
       r.add(unsigned{m.quality});
       r.add(unsigned{m.satellites});
+    } else if constexpr (std::is_same_v<M, can::AccelerometerVector>) {
+      for (double v : m.specific_force) r.add(v);
+    } else if constexpr (std::is_same_v<M, can::MagnetometerVector>) {
+      for (double v : m.field) r.add(v);
+    } else if constexpr (std::is_same_v<M, can::GpsAccuracy>) {
+      r.add(m.horizontal);
+      r.add(m.vertical);
+    } else if constexpr (std::is_same_v<M, can::GpsVelocity>) {
+      for (double v : {m.velocity_north, m.velocity_east, m.velocity_down, m.accuracy}) r.add(v);
+    } else if constexpr (std::is_same_v<M, can::ImuRate>) {
+      for (double v : m.rate) r.add(v);
+      for (double v : m.specific_force) r.add(v);
     }
   }, any);
   return r.s;

@@ -181,7 +181,14 @@ int main(int argc, char** argv) {
       if (publish_log) publish_log->write(t * 1000, o.publish_if.empty() ? "can0" : o.publish_if, f);
       return publisher.is_open() ? publisher.send(f, 20) : io::Status{};
     };
-  io::EstimatorLoop<Est> loop(est, origin, &out, send, o.publish_rate);
+  // A sensor CSV version 2 may name the origin its reference estimate uses: the default origin then.
+  if (!origin) {
+    if (const auto d = src->origin_deg()) {
+      origin = io::Geodetic{(*d)[0] * deg, (*d)[1] * deg, (*d)[2]};
+      std::cerr << "heliest-run: NED origin from " << input << "'s origin line\n";
+    }
+  }
+  io::EstimatorLoop<Est> loop(est, origin, &out, send, o.publish_rate, config.frames);
   out << io::estimate_csv_header();
 
   int rc = 0;
@@ -228,6 +235,14 @@ int main(int argc, char** argv) {
             << e.imu.dropped + e.inclinometer.dropped + e.compass.dropped + e.gps.dropped << ")\n";
   std::cerr << "heliest-run: not estimator inputs " << in.not_inputs << ", GPS without a fix " << in.no_fix
             << ", time tags before 0 s " << loop.before_zero() << "\n";
+  if (in.accelerometer + in.magnetometer + in.gps_with_accuracy + in.gps_with_velocity + in.gps_extras_unmatched +
+      in.invalid_accuracy + in.no_magnetic_field)
+    std::cerr << "heliest-run: raw inputs: accelerometer " << in.accelerometer << ", magnetometer " << in.magnetometer
+              << " (not pushed, the Estimator does not take them yet: " << in.raw_not_pushed << "), magnetometer "
+              << "below " << io::kMinMagneticField << " gauss " << in.no_magnetic_field << "; GPS fixes with accuracy "
+              << in.gps_with_accuracy << ", with velocity " << in.gps_with_velocity
+              << ", accuracy/velocity without their fix " << in.gps_extras_unmatched << ", invalid accuracy "
+              << in.invalid_accuracy << "\n";
   if (send) {
     std::cerr << "heliest-run: published 3501 frames " << pub.published << " on "
               << (publisher.is_open() ? o.publish_if : o.publish_log)

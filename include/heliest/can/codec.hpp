@@ -24,6 +24,12 @@ inline constexpr int kHeaderBytes = 2 * kHeaderWords;
 // CAN identifiers (11-bit). Lower wins arbitration, so the 100 Hz increments come first and
 // heliest's own output last. One kernel filter (kHeliestCanIdBase, kHeliestCanIdMask) takes all.
 inline constexpr std::uint32_t kCanIdImuIncrement = 0x100;
+inline constexpr std::uint32_t kCanIdImuRate = 0x101;
+inline constexpr std::uint32_t kCanIdAccelerometerVector = 0x102;
+inline constexpr std::uint32_t kCanIdMagnetometerVector = 0x103;
+// Below 4002's identifier: sent before their fix, they also win arbitration over it.
+inline constexpr std::uint32_t kCanIdGpsAccuracy = 0x106;
+inline constexpr std::uint32_t kCanIdGpsVelocity = 0x107;
 inline constexpr std::uint32_t kCanIdInclinometers = 0x108;
 inline constexpr std::uint32_t kCanIdCompassYaw = 0x109;
 inline constexpr std::uint32_t kCanIdGpsFix = 0x10A;
@@ -244,6 +250,61 @@ struct MessageTraits<GpsFix> : MessageLayout<4002, kCanIdGpsFix, 12> {
   }
 };
 
+template <>
+struct MessageTraits<AccelerometerVector> : MessageLayout<4003, kCanIdAccelerometerVector, 10> {
+  static constexpr const char* kName = "AccelerometerVector";
+  template <class Io, class M>
+  static void fields(Io& io, M& m) {
+    io.time_tag(m.time_tag);                          // 6-9
+    for (auto& v : m.specific_force) io.fixed(v, 8);  // 10-15, F@8 m/s^2
+  }
+};
+
+template <>
+struct MessageTraits<MagnetometerVector> : MessageLayout<4004, kCanIdMagnetometerVector, 10> {
+  static constexpr const char* kName = "MagnetometerVector";
+  template <class Io, class M>
+  static void fields(Io& io, M& m) {
+    io.time_tag(m.time_tag);                 // 6-9
+    for (auto& v : m.field) io.fixed(v, 4);  // 10-15, F@4 gauss
+  }
+};
+
+template <>
+struct MessageTraits<GpsAccuracy> : MessageLayout<4005, kCanIdGpsAccuracy, 8> {
+  static constexpr const char* kName = "GpsAccuracy";
+  template <class Io, class M>
+  static void fields(Io& io, M& m) {
+    io.time_tag(m.time_tag);        // 6-9
+    io.fixed(m.horizontal, 15);     // 10-11, F@15 m
+    io.fixed(m.vertical, 15);       // 12-13, F@15 m
+  }
+};
+
+template <>
+struct MessageTraits<GpsVelocity> : MessageLayout<4006, kCanIdGpsVelocity, 12> {
+  static constexpr const char* kName = "GpsVelocity";
+  template <class Io, class M>
+  static void fields(Io& io, M& m) {
+    io.time_tag(m.time_tag);          // 6-9
+    io.fixed(m.velocity_north, 10);   // 10-11, F@10 m/s
+    io.fixed(m.velocity_east, 10);    // 12-13
+    io.fixed(m.velocity_down, 10);    // 14-15
+    io.fixed(m.accuracy, 10);         // 16-17
+  }
+};
+
+template <>
+struct MessageTraits<ImuRate> : MessageLayout<4007, kCanIdImuRate, 16> {
+  static constexpr const char* kName = "ImuRate";
+  template <class Io, class M>
+  static void fields(Io& io, M& m) {
+    io.time_tag(m.time_tag);                          // 6-9
+    for (auto& v : m.rate) io.fixed(v, 6);            // 10-15, F@6 rad/s
+    for (auto& v : m.specific_force) io.fixed(v, 8);  // 16-21, F@8 m/s^2
+  }
+};
+
 // Writes m into out as one CAN FD frame. On kNotFinite out.len is 0 and the frame must not be sent.
 template <class M>
 EncodeStatus encode(const M& m, Frame& out, std::uint16_t flags = kFlagReady) {
@@ -322,8 +383,10 @@ DecodeError decode(const Frame& f, M& out, std::uint16_t* flags = nullptr) {
   return detail::decode_checked(f, h, out);
 }
 
+// New types go at the end: the index of each is part of TimeTagMonitor's per-kind bookkeeping.
 using AnyMessage = std::variant<std::monostate, ImuIncrement, SystemStatus, NavSolution, CompassYaw,
-                                Inclinometers, GpsFix>;
+                                Inclinometers, GpsFix, AccelerometerVector, MagnetometerVector,
+                                GpsAccuracy, GpsVelocity, ImuRate>;
 
 struct Decoded {
   DecodeError error = DecodeError::kOk;
@@ -352,6 +415,11 @@ inline Decoded decode_any(const Frame& f) {
     case MessageTraits<CompassYaw>::kMessageId: detail::decode_into<CompassYaw>(f, d); break;
     case MessageTraits<Inclinometers>::kMessageId: detail::decode_into<Inclinometers>(f, d); break;
     case MessageTraits<GpsFix>::kMessageId: detail::decode_into<GpsFix>(f, d); break;
+    case MessageTraits<AccelerometerVector>::kMessageId: detail::decode_into<AccelerometerVector>(f, d); break;
+    case MessageTraits<MagnetometerVector>::kMessageId: detail::decode_into<MagnetometerVector>(f, d); break;
+    case MessageTraits<GpsAccuracy>::kMessageId: detail::decode_into<GpsAccuracy>(f, d); break;
+    case MessageTraits<GpsVelocity>::kMessageId: detail::decode_into<GpsVelocity>(f, d); break;
+    case MessageTraits<ImuRate>::kMessageId: detail::decode_into<ImuRate>(f, d); break;
     default: d.error = DecodeError::kUnknownMessage;
   }
   return d;

@@ -1,8 +1,9 @@
 #pragma once
 // The messages heliest exchanges over CAN, as typed structs in SI units (radians, metres, m/s).
-// 3500-3502 are the C-MIGITS's own (User's Guide ch. 6); 4000-4002 are heliest's, in the same
+// 3500-3502 are the C-MIGITS's own (User's Guide ch. 6); 4000-4007 are heliest's, in the same
 // framing and number formats, for the sensors the C-MIGITS does not carry (paper sec. 2: compass,
-// two inclinometers, differential GPS). docs/can-frames.md and docs/heliest.dbc describe the bytes.
+// two inclinometers, differential GPS; issue 12: the raw vectors of a MEMS IMU and magnetometer,
+// GPS accuracy and velocity). docs/can-frames.md and docs/heliest.dbc describe the bytes.
 #include <cstdint>
 
 #include "heliest/can/fixed_point.hpp"
@@ -114,6 +115,50 @@ struct GpsFix {
   double altitude = 0;   // m above the WGS-84 ellipsoid, F@15
   std::uint16_t quality = 0;     // a FixQuality value
   std::uint16_t satellites = 0;  // satellites used
+};
+
+// 4003: accelerometer vector, specific force in the sensor's axes (rotated to the body by the
+// settings' sensor frames at the boundary). F@8 m/s^2: range +-256 m/s^2 (a 16 g sensor reaches
+// 157), LSB 2^-23 m/s^2 = 1.2e-7 m/s^2, far below a MEMS accelerometer's noise.
+struct AccelerometerVector {
+  TimeTag time_tag;
+  double specific_force[3] = {};  // m/s^2, F@8
+};
+
+// 4004: magnetometer vector, the raw field in the sensor's axes (hard and soft iron not removed).
+// F@4 gauss: range +-16 gauss (the largest range of common MEMS magnetometers; the Earth's field is
+// 0.25-0.65 gauss), LSB 2^-27 gauss = 7.5e-9 gauss.
+struct MagnetometerVector {
+  TimeTag time_tag;
+  double field[3] = {};  // gauss, F@4
+};
+
+// 4005: the receiver's own 1-sigma accuracy of the 4002 fix with the same time tag, sent before
+// that fix. F@15 m: LSB 1.5e-5 m. 0 means "not reported" (the configured sigma is used); a negative
+// accuracy is invalid and rejected at the boundary.
+struct GpsAccuracy {
+  TimeTag time_tag;
+  double horizontal = 0;  // m, per horizontal axis, F@15
+  double vertical = 0;    // m, F@15
+};
+
+// 4006: the receiver's NED velocity of the 4002 fix with the same time tag, sent before that fix,
+// with its 1-sigma accuracy per axis (must be > 0: a velocity without accuracy is not used).
+// F@10 m/s: range +-1024 m/s, LSB 4.8e-7 m/s.
+struct GpsVelocity {
+  TimeTag time_tag;
+  double velocity_north = 0, velocity_east = 0, velocity_down = 0;  // m/s, F@10
+  double accuracy = 0;                                              // m/s, F@10
+};
+
+// 4007: IMU rates, for IMUs that give rate and specific force at an instant rather than increments
+// (the interval is taken from consecutive time tags), in the IMU's axes like 4003. F@6 rad/s:
+// range +-64 rad/s (a 2000 deg/s gyro reaches 34.9 rad/s), LSB 2^-25 rad/s = 3.0e-8 rad/s; the
+// specific force F@8 as in 4003.
+struct ImuRate {
+  TimeTag time_tag;
+  double rate[3] = {};            // rad/s, F@6
+  double specific_force[3] = {};  // m/s^2, F@8
 };
 
 }  // namespace heliest::can

@@ -41,7 +41,7 @@ class TimeTagMonitor {
   // Checks message m (one of AnyMessage's types); *time_us receives its unwrapped time tag.
   template <class M>
   TimeCheck check(const M& m, TimeUs* time_us = nullptr) {
-    return check_kind(index_of<M>(), std::is_same_v<M, ImuIncrement>, m.time_tag, time_us);
+    return check_kind(index_of<M>(), std::is_same_v<M, ImuIncrement> || std::is_same_v<M, ImuRate>, m.time_tag, time_us);
   }
   TimeCheck check(const AnyMessage& any, TimeUs* time_us = nullptr) {
     return std::visit([&](const auto& m) {
