@@ -13,6 +13,15 @@ heliest_add_test(heliest_can_log_tests SOURCES test_candump_log.cpp LIBS heliest
 heliest_add_test(heliest_can_estimator_status_tests SOURCES test_estimator_status.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_io_tests SOURCES test_io_boundary.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_sensor_csv_tests SOURCES test_sensor_csv.cpp LIBS heliest::can_io LABELS can)
+heliest_add_test(heliest_can_sensor_csv_v2_tests SOURCES test_sensor_csv_v2.cpp LIBS heliest::can_io LABELS can)
+# The real logs' CSVs (tools/ulog-import) read by the C++ reader; skipped without the logs or Python.
+if(HELIEST_PYTHON)
+  add_test(NAME can_sensor_csv_real_logs
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/real_log_csvs.sh ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/realdata-csv $<TARGET_FILE:heliest_can_sensor_csv_v2_tests>)
+  set_tests_properties(can_sensor_csv_real_logs PROPERTIES LABELS "can;realdata" TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "HELIEST_PYTHON=${HELIEST_PYTHON}")
+endif()
 heliest_add_test(heliest_can_source_tests SOURCES test_message_source.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_socket_tests SOURCES test_socketcan_native.cpp LIBS heliest::can_io LABELS can)
 

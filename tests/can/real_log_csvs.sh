@@ -1,0 +1,21 @@
+#!/bin/sh
+# The real PX4 logs through tools/ulog-import (sensor CSV version 2), then the C++ reader's test of
+# those CSVs (TheRealLogsImportedCsvsReadWithoutErrors). Exit 77 (a skip) when the logs or the
+# importer's Python are absent.
+# usage: real_log_csvs.sh SOURCE_DIR OUT_DIR TEST_BINARY
+set -eu
+src=$1 out=$2 bin=$3
+logs=${HELIEST_REALDATA:-$src/../shared/realdata}
+if [ ! -d "$logs" ] || ! ls "$logs"/*.ulg >/dev/null 2>&1; then
+  echo "skip: no real logs in $logs (set HELIEST_REALDATA)"; exit 77
+fi
+if [ -z "${HELIEST_PYTHON:-}" ] || ! "$HELIEST_PYTHON" -c "import pyulog" 2>/dev/null; then
+  echo "skip: no Python with pyulog (tools/setup test sets HELIEST_PYTHON)"; exit 77
+fi
+mkdir -p "$out"
+for log in "$logs"/*.ulg; do
+  stem=$(basename "$log" .ulg)
+  "$src/tools/ulog-import" "$log" "$out/$stem" > "$out/$stem.import.log" 2>&1 || {
+    echo "ulog-import failed on $log:"; cat "$out/$stem.import.log"; exit 1; }
+done
+HELIEST_REALDATA_CSV_DIR=$out exec "$bin" --gtest_filter='SensorCsvV2.TheRealLogsImportedCsvsReadWithoutErrors'
