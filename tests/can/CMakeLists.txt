@@ -13,6 +13,7 @@ heliest_add_test(heliest_can_log_tests SOURCES test_candump_log.cpp LIBS heliest
 heliest_add_test(heliest_can_estimator_status_tests SOURCES test_estimator_status.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_io_tests SOURCES test_io_boundary.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_sensor_csv_tests SOURCES test_sensor_csv.cpp LIBS heliest::can_io LABELS can)
+heliest_add_test(heliest_can_raw_inputs_tests SOURCES test_raw_inputs.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_sensor_csv_v2_tests SOURCES test_sensor_csv_v2.cpp LIBS heliest::can_io LABELS can)
 # The real logs' CSVs (tools/ulog-import) read by the C++ reader; skipped without the logs or Python.
 if(HELIEST_PYTHON)
@@ -76,7 +77,7 @@ if(TARGET heliest-can AND TARGET heliest-run AND TARGET heliest_sim_capture)
 endif()
 
 if(TARGET heliest-can AND TARGET heliest-run)
-  heliest_add_test(heliest_can_run_tests SOURCES test_heliest_run.cpp LABELS can)
+  heliest_add_test(heliest_can_run_tests SOURCES test_heliest_run.cpp LIBS heliest::can_io LABELS can)
   target_compile_definitions(heliest_can_run_tests PRIVATE
     HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>" HELIEST_CAN_BIN="$<TARGET_FILE:heliest-can>"
     HELIEST_REPLAY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/replay")

@@ -16,6 +16,8 @@
 #include <vector>
 #include "support/text.hpp"
 
+#include "can/sensor_csv.hpp"
+
 namespace {
 
 const std::string kRun = HELIEST_RUN_BIN;
@@ -101,6 +103,54 @@ TEST_F(HeliestRun, CaptureAndItsSensorCsvGiveByteIdenticalEstimates) {
   EXPECT_NE(a.err.find("frames read 378, decoded 378, rejected 0"), std::string::npos) << a.err;
   EXPECT_NE(a.err.find("not estimator inputs 3"), std::string::npos) << a.err;  // the 3500s
   EXPECT_NE(b.err.find("rows read 375"), std::string::npos) << b.err;
+}
+
+// The same inputs as a sensor CSV version 2 stamped in Unix time (2024): imu rows with their dt_s
+// (the intervals of the time tags), GPS in degrees. The estimate must be the same, row by row, at
+// times shifted by exactly the epoch's offset: int64 microseconds lose nothing at 1.7e15 us.
+TEST_F(HeliestRun, ASensorCsvVersion2InUnixTimeGivesTheSameEstimate) {
+  const std::string v1 = kDir + "inputs_v1.csv", v2 = kDir + "inputs_v2.csv";
+  ASSERT_EQ(run(kCan + " decode --log " + capture() + " --format sensor-csv --out " + v1).status, 0);
+  const heliest::TimeUs offset = 1710773351206000 - 100000000;  // synth starts at 100 s
+  {
+    std::ifstream in(v1);
+    std::ofstream out(v2);
+    out << heliest::io::kSensorCsvV2Magic << "\n" << heliest::io::kSensorCsvV2Header << "\n";
+    heliest::io::SensorCsvReader r(in);
+    heliest::io::SensorRecord rec;
+    heliest::TimeUs last_imu = -1;
+    while (r.next(rec)) {
+      if (std::holds_alternative<heliest::can::ImuIncrement>(rec.message)) {
+        // The first: the 100 Hz period heliest-run assumes before it has an interval.
+        rec.dt_s = last_imu < 0 ? 0.01 : heliest::seconds<double>(rec.time_us - last_imu);
+        last_imu = rec.time_us;
+      }
+      rec.time_us += offset;
+      ASSERT_TRUE(heliest::io::write_sensor_csv_v2_row(out, rec));
+    }
+    ASSERT_EQ(r.malformed_lines(), 0U);
+  }
+  const Result a = run(kRun + " --csv " + v1 + " --out " + kDir + "est_v1.csv");
+  const Result b = run(kRun + " --csv " + v2 + " --out " + kDir + "est_v2.csv");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.err.find("mode navigating"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("gps: ok; received 15, fused 15"), std::string::npos) << b.err;
+  const auto ra = lines_of(slurp(kDir + "est_v1.csv")), rb = lines_of(slurp(kDir + "est_v2.csv"));
+  ASSERT_EQ(ra.size(), rb.size());
+  ASSERT_GT(ra.size(), 250U);
+  EXPECT_EQ(ra[0], rb[0]);  // the header
+  const auto micros = [](const std::string& field) {  // "S.UUUUUU" -> microseconds, in integers
+    const auto dot = field.find('.');
+    return std::stoll(field.substr(0, dot)) * 1000000 + std::stoll(field.substr(dot + 1));
+  };
+  for (std::size_t i = 1; i < ra.size(); ++i) {
+    const auto fa = heliest::test::split_fields(ra[i]), fb = heliest::test::split_fields(rb[i]);
+    ASSERT_EQ(fa.size(), fb.size()) << "row " << i;
+    EXPECT_EQ(micros(fb[0]) - micros(fa[0]), offset) << "row " << i;
+    for (std::size_t c = 1; c < fa.size(); ++c)
+      ASSERT_TRUE(field_matches(fb[c], fa[c])) << "row " << i << " column " << c << ": " << fb[c] << " vs " << fa[c];
+  }
 }
 
 TEST_F(HeliestRun, TheEstimateFollowsTheSyntheticTruth) {
