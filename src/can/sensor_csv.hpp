@@ -1,7 +1,7 @@
 #pragma once
 // The sensor CSV format: heliest's inputs from systems that do not speak CAN. One row per sample,
 // its time and kind first; the columns a kind does not use stay empty. Units are in the header.
-// Two versions are read (docs/sensor-csv.md describes both):
+// Two versions are read (docs/can-frames.md, "Inputs without CAN", describes both):
 //
 // Version 2 (first line exactly "# heliest-sensor-csv 2"; sensor_csv_v2.cpp): int64 microsecond
 // time_us of any epoch, imu increments with their own dt_s, imu_rate, raw accelerometer and

@@ -1,4 +1,4 @@
-// The sensor CSV version 2: its header, rows and writer (sensor_csv.hpp; docs/sensor-csv.md). The
+// The sensor CSV version 2: its header, rows and writer (sensor_csv.hpp; docs/can-frames.md). The
 // same format as the Python side (tools/heliest_tools/sensor_csv.py), which the importers write.
 #include <cmath>
 #include <cstdio>
