@@ -2,7 +2,7 @@
 // for each fuzz target, so that fuzzing starts from real traffic rather than from nothing:
 //   OUT/candump/      the capture's first lines, and single lines of each message kind
 //   OUT/frame_decoder/ the first frames of each CAN identifier, in the target's binary form
-//   OUT/sensor_csv/   the decoded samples as sensor CSV
+//   OUT/sensor_csv/   the decoded samples as sensor CSV, version 1 and version 2 (in Unix time)
 //   OUT/estimator/    the decoded samples as estimator records (GPS about the first fix), 1 s and 3 s
 // usage: heliest_fuzz_seeds CAPTURE OUT
 #include <cstdio>
@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   io::CandumpReader reader(in);
   io::LogRecord r;
   std::string head, csv = std::string(io::kSensorCsvHeader) + "\n", est_1s, est_3s;
+  std::string csv2 = std::string(io::kSensorCsvV2Magic) + "\n" + io::kSensorCsvV2Header + "\n";
+  heliest::TimeUs last_imu_us = -1;
   std::map<std::uint32_t, int> per_id;
   std::optional<io::LocalFrame> frame;
   std::uint64_t last_us = 0;
@@ -77,7 +79,22 @@ int main(int argc, char** argv) {
     const can::Decoded d = can::decode_any(r.frame);
     if (d.error != can::DecodeError::kOk) continue;
     std::ostringstream row;
-    if (io::write_sensor_csv_row(row, d.message) && n < 1500) csv += row.str();
+    if (io::write_sensor_csv_row(row, d.message) && n < 1500) {
+      csv += row.str();
+      // Version 2: the same samples in Unix time (2024), increments with their intervals.
+      io::SensorRecord rec2;
+      rec2.message = d.message;
+      std::visit([&](const auto& m) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(m)>, std::monostate>) rec2.time_us = m.time_tag.to_us();
+      }, d.message);
+      if (std::holds_alternative<can::ImuIncrement>(d.message)) {
+        rec2.dt_s = last_imu_us < 0 ? 0.01 : heliest::seconds<double>(rec2.time_us - last_imu_us);
+        last_imu_us = rec2.time_us;
+      }
+      rec2.time_us += 1710773351206000;
+      std::ostringstream row2;
+      if (rec2.dt_s >= 0 && io::write_sensor_csv_v2_row(row2, rec2)) csv2 += row2.str();
+    }
 
     heliest_fuzz::Record rec;
     double t = -1;
@@ -120,6 +137,7 @@ int main(int argc, char** argv) {
   }
   const bool ok = write_file(out / "candump" / "capture-head.log", head) &&
                   write_file(out / "sensor_csv" / "capture.csv", csv) &&
+                  write_file(out / "sensor_csv" / "capture-v2.csv", csv2) &&
                   write_file(out / "estimator" / "capture-1s.bin", est_1s) &&
                   write_file(out / "estimator" / "capture-3s.bin", est_3s);
   if (!ok || n == 0) {
