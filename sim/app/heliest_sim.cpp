@@ -180,7 +180,12 @@ int main(int argc, char** argv) {
 #if HELIEST_SIM_CAPTURE
   std::ostringstream capture;  // written out only when the whole run succeeded
   std::unique_ptr<CaptureRecorder> recorder;
-  if (!o.capture.empty()) recorder = std::make_unique<CaptureRecorder>(capture, o.capture_interface, o.origin_deg);
+  if (!o.capture.empty()) {
+    CaptureOptions co;
+    co.raw = o.capture_raw;
+    co.gps_sigma = o.scenario.sensors.sigma_gps;
+    recorder = std::make_unique<CaptureRecorder>(capture, o.capture_interface, o.origin_deg, co);
+  }
 #else
   if (!o.capture.empty()) {
     std::cerr << "heliest-sim: --capture needs the CAN tools (configure with HELIEST_BUILD_TOOLS=ON)\n";

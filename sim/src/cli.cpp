@@ -210,6 +210,15 @@ const Spec kSpecs[] = {
        o.origin_deg[0] = (*g)[0], o.origin_deg[1] = (*g)[1], o.origin_deg[2] = (*g)[2];
        return true;
      }, true},
+    {"capture-raw", nullptr, kOutput,
+     "the capture carries raw sensors: accelerometer (4003) and magnetometer (4004) vectors instead of the "
+     "inclinometers and compass, and each fix's accuracy (4005)",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       if (v == "true" || v == "1" || v == "yes") o.capture_raw = true;
+       else if (v == "false" || v == "0" || v == "no") o.capture_raw = false;
+       else return fail(e, k, v, "true/false");
+       return true;
+     }, true},
     {"interface", "NAME", kOutput, "interface name in the capture (default can0)",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
        return text(k, v, o.capture_interface, e);

@@ -84,6 +84,14 @@ if(TARGET heliest-can AND TARGET heliest-run)
   add_dependencies(heliest_can_run_tests heliest-run heliest-can)
 endif()
 
+# heliest-sim --capture-raw -> heliest-run: the raw path end to end.
+if(TARGET heliest-sim AND TARGET heliest-run)
+  heliest_add_test(heliest_can_sim_raw_capture_tests SOURCES test_sim_raw_capture.cpp LIBS heliest::can_io LABELS can)
+  target_compile_definitions(heliest_can_sim_raw_capture_tests PRIVATE
+    HELIEST_SIM_BIN="$<TARGET_FILE:heliest-sim>" HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>")
+  add_dependencies(heliest_can_sim_raw_capture_tests heliest-sim heliest-run)
+endif()
+
 # The soak tests the deployed path: heliest-run on the lines that crossed the soak's lossy bus
 # gives the soak's estimates byte for byte.
 if(TARGET heliest-soak AND TARGET heliest-run)

@@ -25,6 +25,7 @@ struct CliOptions {
   std::string samples_out;           // CSV of every sensor sample, empty: none
   std::string capture;               // candump capture of the sensor frames, empty: none
   std::string capture_interface = "can0";           // interface name written into the capture
+  bool capture_raw = false;  // --capture-raw: accelerometer, magnetometer, GPS accuracy in the capture
   double origin_deg[3] = {34.0205, -118.2856, 60};  // GPS origin: lat, lon (deg), alt (m, WGS-84)
   std::string config;         // --config FILE: the estimator's settings (TOML), read by the program
   bool print_config = false;  // --print-config: print the estimator's effective settings and exit

@@ -1,0 +1,141 @@
+// heliest-sim --capture-raw end to end: the same run (same seed) captured with the paper's angles and
+// with raw sensors. Oracles: the angles recovered from the raw vectors by hand (tilt from the
+// accelerometer, tilt-compensated heading) equal the angle messages of the default capture within
+// the codec's resolution; the field has the stated strength and dip; each fix has the simulated
+// receiver's sigma as its accuracy; heliest-run reads the raw capture and counts every raw input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "can/message_source.hpp"
+#include "heliest/common/constants.hpp"
+
+namespace {
+
+using namespace heliest;
+
+const std::string kSim = HELIEST_SIM_BIN;
+const std::string kRun = HELIEST_RUN_BIN;
+const std::string kDir = ::testing::TempDir() + "sim_raw_" + std::to_string(getpid()) + "_";
+
+int run(const std::string& cmd, std::string* err = nullptr) {
+  const std::string path = kDir + "stderr.txt";
+  const int st = std::system((cmd + " 2>" + path).c_str());
+  if (err) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *err = ss.str();
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::vector<io::Sample> read_capture(const std::string& path) {
+  std::string why;
+  auto src = io::open_capture(path, &why);
+  EXPECT_TRUE(src) << why;
+  std::vector<io::Sample> out;
+  io::Sample s;
+  while (src && src->next(s) == io::SourceStatus::kSample) out.push_back(s);
+  return out;
+}
+
+template <class M>
+std::map<TimeUs, M> by_time(const std::vector<io::Sample>& v) {
+  std::map<TimeUs, M> m;
+  for (const auto& s : v)
+    if (const auto* x = std::get_if<M>(&s.message)) m[s.time_us] = *x;
+  return m;
+}
+
+// The angle between two angles, wrapped.
+double angle_diff(double a, double b) { return std::remainder(a - b, 2 * pi); }
+
+TEST(SimRawCapture, RawVectorsGiveBackTheAnglesOfTheSameRun) {
+  const std::string a = kDir + "angles.log", b = kDir + "raw.log";
+  const std::string common = kSim + " --duration 6 --seed 11 --out /dev/null --capture ";
+  ASSERT_EQ(run(common + a), 0);
+  ASSERT_EQ(run(common + b + " --capture-raw"), 0);
+  const auto sa = read_capture(a), sb = read_capture(b);
+  const auto inc = by_time<can::Inclinometers>(sa);
+  const auto cmp = by_time<can::CompassYaw>(sa);
+  const auto gps = by_time<can::GpsFix>(sa);
+  ASSERT_GT(inc.size(), 50U);
+  ASSERT_GT(cmp.size(), 50U);
+  ASSERT_GE(gps.size(), 5U);
+  EXPECT_TRUE(by_time<can::Inclinometers>(sb).empty());  // raw: no angle messages
+  EXPECT_TRUE(by_time<can::CompassYaw>(sb).empty());
+  EXPECT_EQ(by_time<can::ImuIncrement>(sa).size(), by_time<can::ImuIncrement>(sb).size());
+
+  // Accelerometer: roll = atan2(-f_y, -f_z), pitch = atan2(f_x, hypot(f_y, f_z)), |f| = g0.
+  const auto acc = by_time<can::AccelerometerVector>(sb);
+  ASSERT_EQ(acc.size(), inc.size());
+  for (const auto& [t, m] : inc) {
+    ASSERT_TRUE(acc.count(t)) << t;
+    const double* f = acc.at(t).specific_force;
+    EXPECT_NEAR(std::atan2(-f[1], -f[2]), m.roll, 1e-7) << t;
+    EXPECT_NEAR(std::atan2(f[0], std::hypot(f[1], f[2])), m.pitch, 1e-7) << t;
+    EXPECT_NEAR(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), g0, 1e-6) << t;
+  }
+
+  // Magnetometer, with the tilt of the accelerometer written before it: levelled by that roll and
+  // pitch, heading = atan2(-h_y, h_x); the dip = asin(m . down / |m|), down = -f / |f|.
+  const auto mag = by_time<can::MagnetometerVector>(sb);
+  ASSERT_EQ(mag.size(), cmp.size());
+  const can::AccelerometerVector* last_acc = nullptr;
+  std::size_t checked = 0;
+  for (const auto& s : sb) {
+    if (const auto* x = std::get_if<can::AccelerometerVector>(&s.message)) last_acc = x;
+    const auto* mv = std::get_if<can::MagnetometerVector>(&s.message);
+    if (!mv || !last_acc) continue;
+    const double* f = last_acc->specific_force;
+    const double roll = std::atan2(-f[1], -f[2]), pitch = std::atan2(f[0], std::hypot(f[1], f[2]));
+    const double* m = mv->field;
+    // h = Ry(pitch) Rx(roll) m: the field in the level frame turned by the heading.
+    const double y1 = std::cos(roll) * m[1] - std::sin(roll) * m[2];
+    const double z1 = std::sin(roll) * m[1] + std::cos(roll) * m[2];
+    const double hx = std::cos(pitch) * m[0] + std::sin(pitch) * z1;
+    const double heading = std::atan2(-y1, hx);
+    ASSERT_TRUE(cmp.count(s.time_us)) << s.time_us;
+    EXPECT_NEAR(angle_diff(heading, cmp.at(s.time_us).yaw), 0, 1e-6) << s.time_us;
+    const double norm_f = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    const double norm_m = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    const double down_dot = -(m[0] * f[0] + m[1] * f[1] + m[2] * f[2]) / norm_f;
+    EXPECT_NEAR(std::asin(down_dot / norm_m), 59 * deg, 1e-6) << s.time_us;
+    EXPECT_NEAR(norm_m, 0.47, 1e-7) << s.time_us;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50U);
+
+  // GPS: each fix with its accuracy, the simulator's default sigma (0.07 m), at the fix's time.
+  const auto accs = by_time<can::GpsAccuracy>(sb);
+  const auto fixes = by_time<can::GpsFix>(sb);
+  ASSERT_EQ(fixes.size(), gps.size());
+  ASSERT_EQ(accs.size(), gps.size());
+  const double lsb15 = std::ldexp(1.0, -16);
+  for (const auto& [t, x] : accs) {
+    EXPECT_TRUE(fixes.count(t)) << t;
+    EXPECT_NEAR(x.horizontal, 0.07, lsb15);
+    EXPECT_NEAR(x.vertical, 0.07, lsb15);
+  }
+
+  // heliest-run takes the raw capture: every raw input converted and counted.
+  std::string err;
+  EXPECT_EQ(run(kRun + " --log " + b + " --out /dev/null", &err), 0) << err;
+  const std::string want = "raw inputs: accelerometer " + std::to_string(inc.size()) + ", magnetometer " +
+                           std::to_string(cmp.size());
+  EXPECT_NE(err.find(want), std::string::npos) << err;
+  EXPECT_NE(err.find("GPS fixes with accuracy " + std::to_string(gps.size()) + ","), std::string::npos) << err;
+  EXPECT_NE(err.find("accuracy/velocity without their fix 0"), std::string::npos) << err;
+  std::system(("rm -f " + kDir + "*").c_str());
+}
+
+}  // namespace
