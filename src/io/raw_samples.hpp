@@ -8,21 +8,32 @@
 //
 // The declination is not applied here: a magnetometer sample stays magnetic (the library's heading
 // conversion takes the declination from its own settings).
+#include <cstddef>
+
 #include <Eigen/Core>
 
 #include "heliest/can/messages.hpp"
 #include "heliest/common/time.hpp"
 #include "heliest/estimator/samples.hpp"
+#if defined(HELIEST_ESTIMATOR_TAKES_RAW_SAMPLES)
+#include "heliest/estimator/estimator.hpp"
+#endif
 #include "settings/sensor_frames.hpp"
 
 namespace heliest::io {
 
 // The seam for the Estimator's raw inputs: Estimator::push(AccelerometerSample) and
-// push(MagnetometerSample) come with the library side of issue 12. Until then this is false, the
-// boundary converts the samples (and counts them as not pushed) but does not push them; set it true
-// once the Estimator takes them. A template so that the discarded push is never instantiated.
+// push(MagnetometerSample) come with the library side of issue 12. Until then the boundary converts
+// the samples (and counts them as not pushed) but does not push them. Once the Estimator takes them,
+// define HELIEST_ESTIMATOR_TAKES_RAW_SAMPLES (or replace the #if by the specialisation alone). A
+// template so that the push of a type without it is never instantiated; a test double specialises
+// it for itself.
 template <class Est>
 inline constexpr bool kEstimatorTakesRawSamples = false;
+#if defined(HELIEST_ESTIMATOR_TAKES_RAW_SAMPLES)
+template <class Scalar, std::size_t ImuCapacity, std::size_t AidingCapacity, std::size_t HistoryLength>
+inline constexpr bool kEstimatorTakesRawSamples<Estimator<Scalar, ImuCapacity, AidingCapacity, HistoryLength>> = true;
+#endif
 
 // A magnetometer field below this (gauss) after calibration is no field: the Earth's is 0.25-0.65
 // gauss, so a reading this small is a dead or unconnected sensor, or a calibration that cancels it.
