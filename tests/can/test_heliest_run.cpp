@@ -181,6 +181,16 @@ TEST_F(HeliestRun, UnusableInputGetsAMessageAndExitStatusOne) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("line 1: header lacks"), std::string::npos) << r.err;
 
+  // A sensor CSV of a version this reader does not know; a version 2 file's bad row, by line and column.
+  { std::ofstream(bad_csv) << "# heliest-sensor-csv 3\ntime_us,kind\n"; }
+  r = run(kRun + " --csv " + bad_csv + " --out /dev/null");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("line 1: column 1: unsupported version line '# heliest-sensor-csv 3'"), std::string::npos) << r.err;
+  { std::ofstream(bad_csv) << "# heliest-sensor-csv 2\ntime_us,kind,yaw_rad\n1000,compass,nan\n"; }
+  r = run(kRun + " --csv " + bad_csv + " --out /dev/null");
+  EXPECT_EQ(r.status, 1);  // no increments
+  EXPECT_NE(r.err.find(":3: skipped: column 'yaw_rad': not a finite number: 'nan'"), std::string::npos) << r.err;
+
   const std::string no_imu = kDir + "noimu.log";
   { std::ofstream(no_imu) << "(1.000000) can0 123#00\ngarbage\n"; }
   r = run(kRun + " --log " + no_imu + " --out /dev/null");
