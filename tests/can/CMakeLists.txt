@@ -16,10 +16,11 @@ heliest_add_test(heliest_can_sensor_csv_tests SOURCES test_sensor_csv.cpp LIBS h
 heliest_add_test(heliest_can_raw_inputs_tests SOURCES test_raw_inputs.cpp LIBS heliest::can_io LABELS can)
 heliest_add_test(heliest_can_sensor_csv_v2_tests SOURCES test_sensor_csv_v2.cpp LIBS heliest::can_io LABELS can)
 # The real logs' CSVs (tools/ulog-import) read by the C++ reader; skipped without the logs or Python.
-if(HELIEST_PYTHON)
+if(HELIEST_PYTHON AND TARGET heliest-run)
   add_test(NAME can_sensor_csv_real_logs
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/real_log_csvs.sh ${PROJECT_SOURCE_DIR}
-            ${CMAKE_CURRENT_BINARY_DIR}/realdata-csv $<TARGET_FILE:heliest_can_sensor_csv_v2_tests>)
+            ${CMAKE_CURRENT_BINARY_DIR}/realdata-csv $<TARGET_FILE:heliest_can_sensor_csv_v2_tests>
+            $<TARGET_FILE:heliest-run>)
   set_tests_properties(can_sensor_csv_real_logs PROPERTIES LABELS "can;realdata" TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "HELIEST_PYTHON=${HELIEST_PYTHON}")
 endif()
