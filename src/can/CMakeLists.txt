@@ -12,7 +12,7 @@ if(NOT GEOGRAPHICLIB_INCLUDE_DIR OR NOT GEOGRAPHICLIB_LIBRARY)
   message(FATAL_ERROR "heliest: GeographicLib not found (Debian: libgeographiclib-dev; tools/setup installs it)")
 endif()
 
-add_library(heliest_can_io STATIC candump_log.cpp local_frame.cpp message_source.cpp sensor_csv.cpp sensor_csv_v2.cpp socketcan.cpp)
+add_library(heliest_can_io STATIC candump_log.cpp local_frame.cpp message_source.cpp sensor_csv.cpp sensor_csv_stream.cpp sensor_csv_v2.cpp socketcan.cpp)
 add_library(heliest::can_io ALIAS heliest_can_io)
 target_include_directories(heliest_can_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(heliest_can_io SYSTEM PUBLIC ${GEOGRAPHICLIB_INCLUDE_DIR})

@@ -86,11 +86,12 @@ if(TARGET heliest-can AND TARGET heliest-run)
 endif()
 
 # heliest-sim --capture-raw -> heliest-run: the raw path end to end.
-if(TARGET heliest-sim AND TARGET heliest-run)
+if(TARGET heliest-sim AND TARGET heliest-run AND TARGET heliest-can)
   heliest_add_test(heliest_can_sim_raw_capture_tests SOURCES test_sim_raw_capture.cpp LIBS heliest::can_io LABELS can)
   target_compile_definitions(heliest_can_sim_raw_capture_tests PRIVATE
-    HELIEST_SIM_BIN="$<TARGET_FILE:heliest-sim>" HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>")
-  add_dependencies(heliest_can_sim_raw_capture_tests heliest-sim heliest-run)
+    HELIEST_SIM_BIN="$<TARGET_FILE:heliest-sim>" HELIEST_RUN_BIN="$<TARGET_FILE:heliest-run>"
+    HELIEST_CAN_BIN="$<TARGET_FILE:heliest-can>")
+  add_dependencies(heliest_can_sim_raw_capture_tests heliest-sim heliest-run heliest-can)
 endif()
 
 # The soak tests the deployed path: heliest-run on the lines that crossed the soak's lossy bus

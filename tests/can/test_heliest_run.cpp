@@ -103,6 +103,23 @@ TEST_F(HeliestRun, CaptureAndItsSensorCsvGiveByteIdenticalEstimates) {
   EXPECT_NE(a.err.find("frames read 378, decoded 378, rejected 0"), std::string::npos) << a.err;
   EXPECT_NE(a.err.find("not estimator inputs 3"), std::string::npos) << a.err;  // the 3500s
   EXPECT_NE(b.err.find("rows read 375"), std::string::npos) << b.err;
+
+  // The same capture as a sensor CSV version 2 (dt_s from the time tags, GPS in degrees).
+  const std::string csv2 = kDir + "inputs2.csv";
+  const Result d = run(kCan + " decode --log " + capture() + " --format sensor-csv2 --out " + csv2);
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_NE(d.err.find("rows 375, messages without a row 3"), std::string::npos) << d.err;  // the 3500s
+  const Result c = run(kRun + " --csv " + csv2 + " --out " + kDir + "est_csv2.csv");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto la = lines_of(ea), lc = lines_of(slurp(kDir + "est_csv2.csv"));
+  ASSERT_EQ(la.size(), lc.size());
+  for (std::size_t i = 0; i < la.size(); ++i) {
+    const auto fa = heliest::test::split_fields(la[i]), fc = heliest::test::split_fields(lc[i]);
+    ASSERT_EQ(fa.size(), fc.size()) << "row " << i;
+    EXPECT_EQ(fc[0], fa[0]) << "row " << i;  // the time, exactly
+    for (std::size_t k = 1; k < fa.size(); ++k)  // degrees <-> radians: a few ulps of latitude
+      ASSERT_TRUE(field_matches(fc[k], fa[k])) << "row " << i << " column " << k << ": " << fc[k] << " vs " << fa[k];
+  }
 }
 
 // The same inputs as a sensor CSV version 2 stamped in Unix time (2024): imu rows with their dt_s

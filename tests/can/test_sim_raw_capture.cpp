@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "can/message_source.hpp"
+#include "can/sensor_csv.hpp"
 #include "heliest/common/constants.hpp"
 
 namespace {
@@ -24,6 +25,7 @@ using namespace heliest;
 
 const std::string kSim = HELIEST_SIM_BIN;
 const std::string kRun = HELIEST_RUN_BIN;
+const std::string kCan = HELIEST_CAN_BIN;
 const std::string kDir = ::testing::TempDir() + "sim_raw_" + std::to_string(getpid()) + "_";
 
 int run(const std::string& cmd, std::string* err = nullptr) {
@@ -135,6 +137,31 @@ TEST(SimRawCapture, RawVectorsGiveBackTheAnglesOfTheSameRun) {
   EXPECT_NE(err.find(want), std::string::npos) << err;
   EXPECT_NE(err.find("GPS fixes with accuracy " + std::to_string(gps.size()) + ","), std::string::npos) << err;
   EXPECT_NE(err.find("accuracy/velocity without their fix 0"), std::string::npos) << err;
+
+  // The raw capture as a sensor CSV version 2: the same raw rows, each fix's row with its accuracy.
+  const std::string csv = kDir + "raw.csv";
+  ASSERT_EQ(run(kCan + " decode --log " + b + " --format sensor-csv2 --out " + csv, &err), 0) << err;
+  std::ifstream in(csv);
+  io::SensorCsvReader reader(in);
+  io::SensorRecord r;
+  std::size_t n_acc = 0, n_mag = 0, n_fix_acc = 0;
+  bool acc_pending = false;
+  while (reader.next(r)) {
+    n_acc += std::holds_alternative<can::AccelerometerVector>(r.message);
+    n_mag += std::holds_alternative<can::MagnetometerVector>(r.message);
+    if (const auto* x = std::get_if<can::GpsAccuracy>(&r.message)) {
+      EXPECT_NEAR(x->horizontal, 0.07, lsb15);
+      acc_pending = true;
+    }
+    if (std::holds_alternative<can::GpsFix>(r.message)) n_fix_acc += acc_pending, acc_pending = false;
+  }
+  EXPECT_EQ(reader.malformed_lines(), 0U);
+  EXPECT_EQ(n_acc, inc.size());
+  EXPECT_EQ(n_mag, cmp.size());
+  EXPECT_EQ(n_fix_acc, gps.size());
+  EXPECT_EQ(run(kRun + " --csv " + csv + " --out /dev/null", &err), 0) << err;
+  EXPECT_NE(err.find(want), std::string::npos) << err;
+  EXPECT_NE(err.find("GPS fixes with accuracy " + std::to_string(gps.size()) + ","), std::string::npos) << err;
   std::system(("rm -f " + kDir + "*").c_str());
 }
 

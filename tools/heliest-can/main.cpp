@@ -1,13 +1,14 @@
 // heliest-can: decode heliest's CAN frames from a candump capture or a live SocketCAN interface,
 // and write synthetic captures for tests.
 //
-//   heliest-can decode --log FILE [--format messages|sensor-csv] [--out CSV]
+//   heliest-can decode --log FILE [--format messages|sensor-csv|sensor-csv2] [--out CSV]
 //   heliest-can decode --can IFACE [--count N] [--idle-timeout SECONDS] [--format ...] [--out CSV]
 //   heliest-can synth --seconds S --out FILE [--interface NAME]
 //
 // decode writes one CSV row per message (fields in the codec's SI units, 17 significant digits, so
-// that two decodes of the same frames compare byte for byte), or with --format sensor-csv the sensor
-// CSV that heliest-run --csv reads, and prints a summary to standard error: frames read, decoded,
+// that two decodes of the same frames compare byte for byte), or with --format sensor-csv (version 1)
+// or sensor-csv2 (version 2: raw inputs, GPS accuracy and velocity) the sensor CSV that heliest-run
+// --csv reads, and prints a summary to standard error: frames read, decoded,
 // rejected by reason, time-tag checks, malformed lines, kernel drops, error frames by class.
 #include <CLI/CLI.hpp>
 
@@ -19,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -26,6 +28,7 @@
 #include "can/capture.hpp"
 #include "can/message_source.hpp"
 #include "can/sensor_csv.hpp"
+#include "can/sensor_csv_stream.hpp"
 #include "can/socketcan.hpp"
 #include "heliest/can/codec.hpp"
 #include "heliest/common/constants.hpp"
@@ -111,14 +114,18 @@ std::string csv_row(const can::AnyMessage& any) {
 }
 
 int decode(std::unique_ptr<io::MessageSource> src, const std::string& name, long count,
-           bool sensor_csv, std::ostream& out) {
-  out << (sensor_csv ? std::string(io::kSensorCsvHeader) + "\n" : std::string(kColumns));
+           const std::string& format, std::ostream& out) {
+  const bool sensor_csv = format == "sensor-csv";
+  std::optional<io::SensorCsvV2Stream> csv2;
+  if (format == "sensor-csv2") csv2.emplace(out);
+  else out << (sensor_csv ? std::string(io::kSensorCsvHeader) + "\n" : std::string(kColumns));
   int rc = 0;
   io::Sample s;
   for (long n = 0; count < 0 || n < count;) {
     const io::SourceStatus st = src->next(s);
     if (st == io::SourceStatus::kSample) {
-      if (sensor_csv) io::write_sensor_csv_row(out, s.message);
+      if (csv2) csv2->add(s.message, s.time_us);
+      else if (sensor_csv) io::write_sensor_csv_row(out, s.message);
       else out << csv_row(s.message) << '\n';
       ++n;
       continue;
@@ -131,6 +138,12 @@ int decode(std::unique_ptr<io::MessageSource> src, const std::string& name, long
       rc = 1;
     }
     break;
+  }
+  if (csv2) {
+    csv2->finish();
+    std::cerr << "heliest-can: sensor CSV version 2: rows " << csv2->rows() << ", messages without a row "
+              << csv2->skipped() << " (3500, 3501, an accuracy or velocity without its fix, an increment "
+              << "without an interval)\n";
   }
   out.flush();
   io::print_summary(std::cerr, "heliest-can: " + name, src->stats());
@@ -205,8 +218,9 @@ int main(int argc, char** argv) {
   auto* in_log = dec->add_option("--log", log, "candump capture");
   auto* in_can = dec->add_option("--can", iface, "live SocketCAN interface");
   in_log->excludes(in_can);
-  dec->add_option("--format", format, "messages (one row per message) or sensor-csv (heliest-run --csv's input)")
-      ->capture_default_str()->check(CLI::IsMember({"messages", "sensor-csv"}));
+  dec->add_option("--format", format,
+                  "messages (one row per message), sensor-csv or sensor-csv2 (heliest-run --csv's input, version 1 or 2)")
+      ->capture_default_str()->check(CLI::IsMember({"messages", "sensor-csv", "sensor-csv2"}));
   dec->add_option("--out", out_path, "CSV (default: standard output)");
   dec->add_option("--count", count, "live: stop after N messages");
   dec->add_option("--idle-timeout", idle, "live: stop after S seconds without frames")
@@ -235,5 +249,5 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!iface.empty()) std::cerr << "heliest-can: listening on " << iface << "\n";
-  return decode(std::move(src), log.empty() ? iface : log, count, format == "sensor-csv", out);
+  return decode(std::move(src), log.empty() ? iface : log, count, format, out);
 }
