@@ -1,0 +1,190 @@
+"""docs/real-data.md: every log of the real-data folder through heliest (real_data.run_log), side
+by side with the autopilot's own estimate (and ground truth in SITL logs), with plots.
+
+usage: tools/make-real-data [--build BUILD] [--logs DIR] [--preset FILE] [--out FILE] [--allow-dirty]
+The document is generated, never edited; it names the commit it was made from (refused from a work
+tree with uncommitted changes unless --allow-dirty)."""
+import argparse
+import datetime
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+from heliest_tools.real_data import run_log
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# The goals of issue 12, stated for the calm logs and the SITL log with the MEMS preset.
+GOAL_ATTITUDE_RMS_DEG = 0.5
+
+
+def fmt(x, digits=2):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.{digits}f}"
+
+
+def plot(res, png):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a = res["vs_reference"]["series"]
+    pos = res["vs_reference"].get("position_series")
+    rows = 4 if pos is not None else 3
+    fig, ax = plt.subplots(rows, 1, figsize=(9, 2.1 * rows), sharex=True)
+    t0 = a["t"][0] if len(a["t"]) else 0.0
+    for k, name in enumerate(("roll", "pitch", "yaw")):
+        ax[k].plot(a["t"] - t0, a["ref"][:, k], "k-", lw=1.0, label=f"PX4 ({res['reference_source']})")
+        ax[k].plot(a["t"] - t0, a["est"][:, k], "C1-", lw=0.8, label="heliest")
+        ax[k].set_ylabel(f"{name} [deg]")
+        ax[k].grid(alpha=0.3)
+    ax[0].legend(loc="upper right", fontsize=8)
+    if pos is not None:
+        d = pos["est"] - pos["ref"]
+        ax[3].plot(pos["t"] - t0, np.hypot(d[:, 0], d[:, 1]), "C0-", lw=0.8, label="horizontal")
+        ax[3].plot(pos["t"] - t0, np.abs(d[:, 2]), "C2-", lw=0.8, label="vertical")
+        ax[3].set_ylabel("|heliest - PX4| [m]")
+        ax[3].legend(loc="upper right", fontsize=8)
+        ax[3].grid(alpha=0.3)
+    ax[-1].set_xlabel("time since the attitude is aligned [s]")
+    fig.suptitle(res["log"], fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=90)
+    plt.close(fig)
+
+
+def counts_cell(c, sensor):
+    s = (c or {}).get(sensor)
+    if not s:
+        return "-"
+    return f"{s['fused']}/{s['received']} fused, {s['gated']} gated, {s['failures']} failures ({s['health']})"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--logs", default=os.environ.get("HELIEST_REALDATA", os.path.join(ROOT, "..", "shared",
+                                                                                      "realdata")))
+    ap.add_argument("--preset", default=os.path.join(ROOT, "configs", "mems.toml"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "real-data.md"))
+    ap.add_argument("--figures", default=os.path.join(ROOT, "docs", "figures"))
+    ap.add_argument("--allow-dirty", action="store_true")
+    args = ap.parse_args(argv)
+
+    prov = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "results", "provenance.py"), ROOT]
+                          + (["--allow-dirty"] if args.allow_dirty else []), capture_output=True, text=True)
+    if prov.returncode != 0:
+        sys.stderr.write("make-real-data: " + prov.stderr)
+        return prov.returncode
+    commit = prov.stdout.strip()
+    heliest_run = os.path.join(args.build, "tools", "heliest-run", "heliest-run")
+    if not os.access(heliest_run, os.X_OK):
+        sys.stderr.write(f"make-real-data: no {heliest_run}: build first (tools/run-tests or cmake --build)\n")
+        return 2
+    if not os.path.isdir(args.logs):
+        sys.stderr.write(f"make-real-data: no log folder {args.logs} (give --logs or HELIEST_REALDATA)\n")
+        return 2
+    logs = sorted(f for f in os.listdir(args.logs) if f.endswith(".ulg"))
+    os.makedirs(args.figures, exist_ok=True)
+    results = []
+    with tempfile.TemporaryDirectory(prefix="heliest-real-") as work:
+        for f in logs:
+            sys.stderr.write(f"make-real-data: {f}\n")
+            r = run_log(os.path.join(args.logs, f), work, heliest_run, args.preset)
+            if "vs_reference" in r and r["vs_reference"]["attitude_samples"] > 0:
+                png = os.path.join(args.figures, f"real-{os.path.splitext(f)[0]}.png")
+                plot(r, png)
+                r["figure"] = os.path.relpath(png, os.path.dirname(args.out))
+            results.append(r)
+    write_report(args.out, results, commit, os.path.relpath(args.preset, ROOT))
+    sys.stderr.write(f"make-real-data: wrote {args.out}\n")
+    return 0
+
+
+def write_report(path, results, commit, preset):
+    L = []
+    w = L.append
+    w("# heliest on real flight logs")
+    w("")
+    w(f"Generated by `tools/make-real-data` from commit {commit} on {datetime.date.today().isoformat()} "
+      f"({platform.machine()}); never edited by hand. The logs are the six public PX4 logs of the "
+      "real-data folder (`../shared/realdata/`, its README gives their sources and licence); the importer and "
+      "its conventions are in [tools-real-data.md](tools-real-data.md).")
+    w("")
+    w("For each log: `tools/ulog-import` writes the sensor CSV (version 2) and PX4's own estimate; heliest-run "
+      f"runs it with the preset `{preset}` (data-sheet figures, [settings.md](settings.md)) and what the log "
+      "itself gives: the IMU interval from its time stamps, each GPS fix's own accuracy, the NED origin of PX4's "
+      "local frame, and the magnetic declination at the log's place and date. Nothing is tuned against PX4's "
+      "estimate. Attitude agreement is the angle of the rotation between the two attitudes; tilt is the angle "
+      "between their down axes (roll and pitch without heading).")
+    w("")
+    w("| log | reference | span [s] | attitude RMS / p95 / max [deg] | tilt RMS [deg] | heading RMS [deg] "
+      "| horizontal RMS [m] | vertical RMS [m] | resets (att./transl./re-init.) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for r in results:
+        if "error" in r:
+            w(f"| `{r['log']}` | - | - | {r['error']} | | | | | |")
+            continue
+        a = r["vs_reference"]
+        c = r.get("counts", {})
+        w(f"| `{r['log']}` | {r['reference_source']} | {fmt(a['span_s'], 1)} | "
+          f"{fmt(a['attitude_deg']['rms'])} / {fmt(a['attitude_deg']['p95'])} / {fmt(a['attitude_deg']['max'])} | "
+          f"{fmt(a['tilt_deg']['rms'])} | {fmt(a['heading_deg']['rms'])} | "
+          f"{fmt(a.get('horizontal_m', {}).get('rms'))} | {fmt(a.get('vertical_m', {}).get('rms'))} | "
+          f"{c.get('attitude_resets', '-')}/{c.get('translation_resets', '-')}/{c.get('reinitialisations', '-')} |")
+    gt = [r for r in results if "vs_groundtruth" in r]
+    if gt:
+        w("")
+        w("Against the simulator's ground truth (SITL logs), heliest and PX4's EKF2 side by side:")
+        w("")
+        w("| log | who | attitude RMS / max [deg] | tilt RMS [deg] | heading RMS [deg] | horizontal RMS [m] | "
+          "vertical RMS [m] |")
+        w("|---|---|---|---|---|---|---|")
+        for r in gt:
+            for who, key in (("heliest", "vs_groundtruth"), ("PX4 EKF2", "px4_vs_groundtruth")):
+                a = r[key]
+                w(f"| `{r['log']}` | {who} | {fmt(a['attitude_deg']['rms'])} / {fmt(a['attitude_deg']['max'])} | "
+                  f"{fmt(a['tilt_deg']['rms'])} | {fmt(a['heading_deg']['rms'])} | "
+                  f"{fmt(a.get('horizontal_m', {}).get('rms'))} | {fmt(a.get('vertical_m', {}).get('rms'))} |")
+    w("")
+    w("## Sensors and health")
+    w("")
+    w("| log | IMU | tilt (accelerometer) | heading (magnetometer) | GPS | declination |")
+    w("|---|---|---|---|---|---|")
+    for r in results:
+        if "error" in r:
+            continue
+        c = r.get("counts", {})
+        d, src = r["declination"]
+        w(f"| `{r['log']}` | {counts_cell(c, 'imu')} | {counts_cell(c, 'inclinometers')} | "
+          f"{counts_cell(c, 'compass')} | {counts_cell(c, 'gps')} | {d:.2f} deg: {src} |")
+    w("")
+    w("## Per log")
+    for r in results:
+        w("")
+        w(f"### {r['log']}")
+        w("")
+        if "error" in r:
+            w(f"Not run: {r['error']}")
+            continue
+        if "figure" in r:
+            w(f"![{r['log']}]({r['figure']})")
+            w("")
+        w("heliest-run's own summary:")
+        w("")
+        w("```")
+        for line in r["run_stderr"].strip().splitlines():
+            w(line)
+        w("```")
+    with open(path, "w") as f:
+        f.write("\n".join(L) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
