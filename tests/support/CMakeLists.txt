@@ -16,5 +16,9 @@ target_compile_options(heliest_test_alloc_counter PRIVATE "SHELL:-include ${HELI
 # heliest_no_alloc_test(TARGET): makes a heliest_add_test executable a no-allocation one.
 function(heliest_no_alloc_test target)
   target_compile_options(${target} PRIVATE "SHELL:-include ${HELIEST_EIGEN_MALLOC_CHECK}")
+  # The filters and the Estimator instantiated here, under the check, not taken from
+  # heliest_instances (compiled without it): every source of the target undefines the switch, so
+  # none refers to the library's instantiations and the linker takes none of them.
+  target_compile_options(${target} PRIVATE -UHELIEST_EXTERN_TEMPLATES)
   target_link_libraries(${target} PRIVATE heliest_test_alloc_counter)
 endfunction()
