@@ -12,7 +12,7 @@
 
 #include "heliest/common/constants.hpp"
 #include "heliest/common/time.hpp"
-#include "heliest_sim/parse.hpp"
+#include "heliest_support/parse.hpp"
 #include "heliest_sim/sensors.hpp"
 
 namespace {
@@ -34,11 +34,11 @@ int main(int argc, char** argv) {
   const char* names[] = {"SECONDS", "RATE_HZ", "SIGMA_R", "SIGMA_W", "SIGMA_Q"};
   double* values[] = {&seconds, &rate, &sigma_r, &sigma_w, &sigma_q};
   for (int i = 0; i < 5; ++i) {
-    if (!heliest_sim::parse_finite(argv[2 + i], *values[i]) || *values[i] < 0) {
+    if (!heliest_support::parse_finite(argv[2 + i], *values[i]) || *values[i] < 0) {
       return usage((std::string(names[i]) + ": not a non-negative number: '" + argv[2 + i] + "'").c_str());
     }
   }
-  if (!heliest_sim::parse_u64(argv[7], seed)) return usage("SEED: not a non-negative integer");
+  if (!heliest_support::parse_u64(argv[7], seed)) return usage("SEED: not a non-negative integer");
   if (rate <= 0 || seconds * rate < 2) return usage("need RATE_HZ > 0 and at least two samples");
   const std::string kind = argc == 9 ? argv[8] : "imu";
   if (kind != "imu" && kind != "imu_rate") return usage("the kind is imu or imu_rate");

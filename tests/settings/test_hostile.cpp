@@ -8,14 +8,14 @@
 #include <sstream>
 
 #include "heliest/estimator/estimator.hpp"
-#include "heliest_sim/rng.hpp"
+#include "heliest_support/rng.hpp"
 #include "settings/settings.hpp"
 
 namespace {
 
 namespace hs = heliest::settings;
 
-std::string mutate(std::string s, heliest_sim::Rng& rng) {
+std::string mutate(std::string s, heliest_support::Rng& rng) {
   static const std::string alphabet = "=[]{}\"'#.,-+_e0123456789nainftrue \n\t";
   const int edits = 1 + int(rng.next() % 4);
   for (int i = 0; i < edits && !s.empty(); ++i) {
@@ -35,7 +35,7 @@ TEST(SettingsHostile, MutatedFilesNeverCrashAndNothingBadIsAccepted) {
   std::ostringstream mems;
   mems << in.rdbuf();
   const std::string seeds[] = {hs::write_toml(hs::Settings()), mems.str()};
-  heliest_sim::Rng rng(12);
+  heliest_support::Rng rng(12);
   int accepted = 0, rejected = 0;
   for (const std::string& seed : seeds) {
     for (int i = 0; i < 1500; ++i) {
