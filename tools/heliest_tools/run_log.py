@@ -38,3 +38,7 @@ def main(argv=None):
           f"{fmt(a.get('horizontal_m', {}).get('rms'))} m, vertical RMS {fmt(a.get('vertical_m', {}).get('rms'))} m; "
           f"plot {png}")
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
