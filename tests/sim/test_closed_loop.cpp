@@ -185,7 +185,7 @@ TEST(Cli, HelpListsEveryOption) {
                            "--gps-latency", "--sigma-r", "--sigma-w", "--gyro-bias", "--sigma-q", "--sigma-attitude",
                            "--sigma-gps", "--pendulous", "--guidance", "--hover-leg", "--cruise-leg", "--cruise-speed",
                            "--fault", "--can-drop", "--can-corrupt", "--can-fault-seed", "--out", "--samples",
-                           "--capture", "--origin", "--interface"}) {
+                           "--capture", "--capture-raw", "--origin", "--interface"}) {
     EXPECT_NE(h.find(flag), std::string::npos) << flag;
     if (std::string(flag) == "--scenario") continue;  // the one flag a scenario file cannot hold
     std::string err;
