@@ -94,6 +94,14 @@ if(TARGET heliest-sim AND TARGET heliest-run AND TARGET heliest-can)
   add_dependencies(heliest_can_sim_raw_capture_tests heliest-sim heliest-run heliest-can)
 endif()
 
+# The C++ version 2 writer read by the format's Python implementation (tools/heliest_tools).
+if(HELIEST_PYTHON AND TARGET heliest-sim AND TARGET heliest-can)
+  add_test(NAME can_sensor_csv2_cpp_to_python
+    COMMAND ${HELIEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_csv2_cpp_to_python.py $<TARGET_FILE:heliest-sim>
+            $<TARGET_FILE:heliest-can> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/csv2-cpp-to-python)
+  set_tests_properties(can_sensor_csv2_cpp_to_python PROPERTIES LABELS can TIMEOUT 120)
+endif()
+
 # The soak tests the deployed path: heliest-run on the lines that crossed the soak's lossy bus
 # gives the soak's estimates byte for byte.
 if(TARGET heliest-soak AND TARGET heliest-run)

@@ -3,7 +3,7 @@
 //
 //   heliest-can decode --log FILE [--format messages|sensor-csv|sensor-csv2] [--out CSV]
 //   heliest-can decode --can IFACE [--count N] [--idle-timeout SECONDS] [--format ...] [--out CSV]
-//   heliest-can synth --seconds S --out FILE [--interface NAME]
+//   heliest-can synth --seconds S --out FILE [--interface NAME] [--raw]
 //
 // decode writes one CSV row per message (fields in the codec's SI units, 17 significant digits, so
 // that two decodes of the same frames compare byte for byte), or with --format sensor-csv (version 1)
@@ -152,7 +152,7 @@ int decode(std::unique_ptr<io::MessageSource> src, const std::string& name, long
 
 // A deterministic capture: 3502 at 100 Hz, compass and inclinometers at 10 Hz, GPS at 5 Hz and
 // 3500 at 1 Hz, from a slow turn with noise. Stands in for a simulator capture in the tests.
-int synth(double seconds, const std::string& path, const std::string& iface) {
+int synth(double seconds, const std::string& path, const std::string& iface, bool raw) {
   std::ofstream out(path);
   if (!out) {
     std::cerr << "heliest-can: cannot write '" << path << "': " << std::strerror(errno) << "\n";
@@ -161,6 +161,7 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
   io::CaptureWriter cap(out, iface);
   heliest_support::Rng rng(2024);
   const auto n = [](heliest_support::Rng& g) { return g.normal(); };
+  heliest_support::Rng raw_rng(12);  // --raw's own draws: the default capture stays as it was
   const long steps = std::lround(seconds * 100);
   for (long k = 0; k < steps; ++k) {
     const double t = k * 0.01;
@@ -180,6 +181,25 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
       inc.roll = 0.01 * n(rng);
       inc.pitch = 0.01 * n(rng);
       cap.add(t + 2e-6, inc);
+      if (raw) {
+        can::AccelerometerVector a;
+        a.time_tag = tt;
+        a.specific_force[0] = 0.01 * n(raw_rng), a.specific_force[1] = 0.02 * n(raw_rng);
+        a.specific_force[2] = -g0 + 0.03 * n(raw_rng);
+        cap.add(t + 2.1e-6, a);
+        can::MagnetometerVector mv;
+        mv.time_tag = tt;
+        mv.field[0] = 0.21 + 1e-3 * n(raw_rng), mv.field[1] = 0.02 + 1e-3 * n(raw_rng);
+        mv.field[2] = 0.43 + 1e-3 * n(raw_rng);
+        cap.add(t + 2.2e-6, mv);
+      }
+    }
+    if (raw) {
+      can::ImuRate r;
+      r.time_tag = tt;
+      r.rate[0] = 1e-3 * n(raw_rng), r.rate[1] = 2e-3 * n(raw_rng), r.rate[2] = 0.1 + 1e-3 * n(raw_rng);
+      r.specific_force[0] = 0.01 * n(raw_rng), r.specific_force[1] = -0.02 * n(raw_rng), r.specific_force[2] = -g0;
+      cap.add(t + 0.5e-6, r);
     }
     if (k % 20 == 7) {
       can::GpsFix g;
@@ -190,6 +210,17 @@ int synth(double seconds, const std::string& path, const std::string& iface) {
       g.altitude = 100 + 0.07 * n(rng);
       g.quality = static_cast<std::uint16_t>(can::FixQuality::kDifferential);
       g.satellites = 8;
+      if (raw) {  // the fix's accuracy and velocity, before it with its time tag
+        can::GpsAccuracy a;
+        a.time_tag = tt;
+        a.horizontal = 0.5, a.vertical = 0.8;
+        cap.add(t + 2.8e-6, a);
+        can::GpsVelocity v;
+        v.time_tag = tt;
+        v.velocity_north = 0.01 * n(raw_rng), v.velocity_east = -0.02 * n(raw_rng), v.velocity_down = 0.03 * n(raw_rng);
+        v.accuracy = 0.15;
+        cap.add(t + 2.9e-6, v);
+      }
       cap.add(t + 3e-6, g);
     }
     if (k % 100 == 50) {
@@ -229,8 +260,11 @@ int main(int argc, char** argv) {
   syn->add_option("--seconds", seconds, "length, s")->required()->check(io::positive());
   syn->add_option("--out", out_path, "capture file")->required();
   syn->add_option("--interface", interface, "interface name in the capture")->capture_default_str();
+  bool raw = false;
+  syn->add_flag("--raw", raw, "also the raw inputs: 4007 rates, 4003 accelerometer, 4004 magnetometer, 4005 and 4006 "
+                              "(GPS accuracy and velocity) before each fix");
   if (const auto exit_status = io::parse_command_line(app, argc, argv)) return *exit_status;
-  if (*syn) return synth(seconds, out_path, interface);
+  if (*syn) return synth(seconds, out_path, interface, raw);
   if (log.empty() == iface.empty()) return usage("decode needs exactly one of --log FILE or --can IFACE");
   std::ofstream file;
   if (!out_path.empty()) {
