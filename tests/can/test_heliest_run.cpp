@@ -170,6 +170,30 @@ TEST_F(HeliestRun, ASensorCsvVersion2InUnixTimeGivesTheSameEstimate) {
   }
 }
 
+// heliest-run applies the settings' magnetometer calibration: a hard iron equal to the (constant)
+// reading leaves no field, so every magnetometer row is rejected; without the settings none is.
+TEST_F(HeliestRun, TheSettingsMagnetometerCalibrationIsApplied) {
+  const std::string csv = kDir + "mag.csv", cfg = kDir + "hard_iron.toml";
+  {
+    std::ofstream out(csv);
+    out << "# heliest-sensor-csv 2\ntime_us,kind,dt_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_mps,dv_y_mps,dv_z_mps,"
+           "mag_x_gauss,mag_y_gauss,mag_z_gauss\n";
+    for (int k = 1; k <= 40; ++k) {
+      out << k * 10000 << ",imu,0.01,0,0,0,0,0,-0.0980665,,,\n";
+      if (k % 4 == 0) out << k * 10000 << ",magnetometer,,,,,,,,0.21,-0.02,0.43\n";
+    }
+  }
+  { std::ofstream(cfg) << "[magnetometer]\nhard_iron = [0.21, -0.02, 0.43]\n"; }
+  Result r = run(kRun + " --csv " + csv + " --out /dev/null");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("magnetometer 10 (not pushed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("below 0.001 gauss 0;"), std::string::npos) << r.err;
+  r = run(kRun + " --csv " + csv + " --config " + cfg + " --out /dev/null");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("magnetometer 0 (not pushed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("below 0.001 gauss 10;"), std::string::npos) << r.err;
+}
+
 TEST_F(HeliestRun, TheEstimateFollowsTheSyntheticTruth) {
   // heliest-can synth: level and at rest at the first fix, turning at 0.1 rad/s from yaw 0 at
   // t = 100 s (compass and gyro agree), GPS noise 7 cm.
