@@ -25,6 +25,7 @@ enum class Status : std::uint8_t {
   isolated,             ///< the sensor is failed: the sample was tested against the gate, not fused
   stuck,                ///< the sensor repeats one value: the sample was not fused
   bad_time,             ///< time tag outside +-2^62 us (differences of such times would overflow)
+  degenerate_vector,    ///< a sensor vector is zero, or points where its angles are undefined
 };
 
 constexpr const char* to_string(Status s) {
@@ -48,6 +49,7 @@ constexpr const char* to_string(Status s) {
     case Status::isolated: return "sensor isolated: tested, not fused";
     case Status::stuck: return "sensor stuck on one value: not fused";
     case Status::bad_time: return "time tag out of range";
+    case Status::degenerate_vector: return "sensor vector zero or in a direction without defined angles";
   }
   return "unknown status";
 }
