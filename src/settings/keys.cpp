@@ -64,6 +64,9 @@ std::vector<Key> make_keys() {
        "gravity in the navigation frame, down positive"},
       {"translation", "gate_gps", Part::translation, REAL(estimator.translation.gate_gps), "1",
        "NIS threshold; <= 0 accepts every fix; finite", "chi-square gate on the GPS NIS (3 dof; default 99.9 %)"},
+      {"translation", "gate_gps_with_velocity", Part::translation, REAL(estimator.translation.gate_gps_with_velocity),
+       "1", "NIS threshold; <= 0 accepts every fix; finite",
+       "chi-square gate on the NIS of a fix with velocity (6 dof; default 99.9 %)"},
       {"translation", "initial_sigma_position", Part::translation,
        REAL(estimator.translation.initial_sigma_position), "m", "> 0, finite",
        "initial position error sigma per axis, at the first fix"},
@@ -111,6 +114,15 @@ std::vector<Key> make_keys() {
        "divergence monitor: fused samples in the moving average"},
       {"estimator", "check_integrity", Part::estimator, BOOL(estimator.check_integrity), "", "true or false",
        "after every step check the quaternion norm and both covariances, and repair what fails"},
+      {"estimator", "magnetic_declination", Part::estimator, REAL(estimator.magnetic_declination), "rad",
+       "-pi .. pi", "magnetic declination, east positive: true heading = magnetic heading + declination", d,
+       "deg"},
+      {"estimator", "tilt_from_imu", Part::estimator, BOOL(estimator.tilt_from_imu), "", "true or false",
+       "take the tilt from the IMU samples' own specific force, averaged over attitude_sensor_period_us"},
+      {"estimator", "sigma_accelerometer_tilt", Part::estimator, REAL(estimator.sigma_accelerometer_tilt), "rad",
+       ">= 0, finite", "roll and pitch noise of one averaged accelerometer tilt; 0: [attitude] sigma_inclinometer"},
+      {"estimator", "sigma_magnetometer_heading", Part::estimator, REAL(estimator.sigma_magnetometer_heading), "rad",
+       ">= 0, finite", "heading noise of one magnetometer sample; 0: [attitude] sigma_compass"},
   };
   // ---- [health.*]: SensorHealthConfig per aiding sensor (checked by validate(EstimatorConfig))
   struct Health {

@@ -135,6 +135,43 @@ TYPED_TEST(VectorSensors, HeadingMatchesHorizontalProjection) {
   }
 }
 
+// heading_jacobian against a central difference of the conversion itself: the true attitude is
+// R_hat exp([delta x]) (Eigen's AngleAxis), the field rotated into its body axes, the heading
+// compensated with R_hat's roll and pitch held fixed.
+TYPED_TEST(VectorSensors, HeadingJacobianMatchesNumericalDerivative) {
+  using S = TypeParam;
+  Rng rng(1204);
+  for (int i = 0; i < 300; ++i) {
+    const double roll = (2 * rng.uniform() - 1) * 1.2, pitch = (2 * rng.uniform() - 1) * 1.2;
+    const double yaw = (2 * rng.uniform() - 1) * pi;
+    const Eigen::Matrix3d R = body_to_ned(roll, pitch, yaw);
+    const auto psi_of = [&](const Eigen::Vector3d& d) {
+      const Eigen::Matrix3d Rt = R * (d.norm() > 0 ? Eigen::AngleAxisd(d.norm(), d.normalized()).toRotationMatrix()
+                                                   : Eigen::Matrix3d::Identity());
+      double psi = 0;
+      EXPECT_EQ(heading_from_magnetic_field<double>(Rt.transpose() * earth_field(0), roll, pitch, 0.0, psi), Status::ok);
+      return psi;
+    };
+    const double hstep = 1e-6;
+    Eigen::Vector3d numeric;
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d d = Eigen::Vector3d::Unit(j) * hstep;
+      numeric(j) = std::remainder(psi_of(d) - psi_of(-d), 2 * pi) / (2 * hstep);
+    }
+    Vector3<S> row;
+    const Eigen::Vector3d m = R.transpose() * earth_field(0);
+    ASSERT_EQ(heading_jacobian<S>(m.cast<S>(), S(roll), S(pitch), row), Status::ok);
+    EXPECT_LT((row.template cast<double>() - numeric).norm(), is_float<S> ? 1e-4 : 1e-7) << i;
+  }
+  // Level with the field's dip of 66 deg: a roll error moves the heading by tan(dip) sin(yaw)...
+  // only the structure is checked here: the yaw row is the vertical axis (d psi / d delta_z = 1
+  // when level).
+  Vector3<S> row;
+  ASSERT_EQ(heading_jacobian<S>(earth_field(0).cast<S>(), S(0), S(0), row), Status::ok);
+  EXPECT_NEAR(double(row.z()), 1.0, 1e-6);
+  EXPECT_EQ(heading_jacobian<S>(Vector3<S>::Zero(), S(0), S(0), row), Status::degenerate_vector);
+}
+
 TYPED_TEST(VectorSensors, DegenerateInputsGiveAStatusAndNoNaN) {
   using S = TypeParam;
   using V = Vector3<S>;

@@ -7,3 +7,6 @@ heliest_add_test(test_estimator_parts SOURCES test_estimator_parts.cpp test_dive
                  test_estimator_clock.cpp)
 # The clock test reads the 3500 the I/O boundary builds (src/io/system_status.hpp, header-only).
 target_include_directories(test_estimator_parts PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# A real IMU's inputs: accelerometer and magnetometer vectors, IMU intervals from the time tags, GPS
+# accuracy and velocity (issue 12).
+heliest_add_test(test_estimator_raw SOURCES test_raw_inputs.cpp)

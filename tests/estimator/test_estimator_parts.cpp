@@ -44,20 +44,20 @@ TEST(InputQueues, CountsEveryPushAndEveryRefusal) {
 
 TEST(InputQueues, NextDueIsTheEarliestReachedWithTiesInSensorOrder) {
   InputQueues<double, 4, 4> q;
-  EXPECT_EQ(q.next_due(1000000, true), Sensor::none);
+  EXPECT_EQ(q.next_due(1000000, true), Queue::none);
   q.push(GpsSample<double>{300});
   q.push(CompassSample<double>{300, 0.0});
   q.push(InclinometerSample<double>{500, 0.0, 0.0});
-  EXPECT_EQ(q.next_due(299, false), Sensor::none);  // nothing reached yet
-  EXPECT_EQ(q.next_due(299, true), Sensor::compass);  // aligning: everything is due; tie: compass before GPS
-  EXPECT_EQ(q.next_due(300, false), Sensor::compass);
+  EXPECT_EQ(q.next_due(299, false), Queue::none);  // nothing reached yet
+  EXPECT_EQ(q.next_due(299, true), Queue::compass);  // aligning: everything is due; tie: compass before GPS
+  EXPECT_EQ(q.next_due(300, false), Queue::compass);
   q.compass().pop();
-  EXPECT_EQ(q.next_due(300, false), Sensor::gps);
+  EXPECT_EQ(q.next_due(300, false), Queue::gps);
   q.gps().pop();
-  EXPECT_EQ(q.next_due(400, false), Sensor::none);
-  EXPECT_EQ(q.next_due(500, false), Sensor::inclinometer);
+  EXPECT_EQ(q.next_due(400, false), Queue::none);
+  EXPECT_EQ(q.next_due(500, false), Queue::inclinometer);
   q.push(CompassSample<double>{500, 0.0});
-  EXPECT_EQ(q.next_due(500, false), Sensor::inclinometer);  // tie: inclinometers first
+  EXPECT_EQ(q.next_due(500, false), Queue::inclinometer);  // tie: inclinometers first
 }
 
 // ---- IMU check -----------------------------------------------------------------------------------

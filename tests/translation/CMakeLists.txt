@@ -4,6 +4,11 @@ heliest_add_test(translation_tests
     test_properties_translation.cpp
   LABELS translation)
 
+# GPS fixes with their own accuracy and velocity (Monte Carlo NEES): a small unit of its own.
+heliest_add_test(translation_gps_accuracy_tests
+  SOURCES gps_accuracy_test.cpp
+  LABELS translation)
+
 # Its own executable: it replaces the global operator new and counts Eigen's heap requests.
 heliest_add_test(translation_allocation_tests
   SOURCES allocation_test.cpp

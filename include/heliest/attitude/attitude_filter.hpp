@@ -91,6 +91,13 @@ class AttitudeFilter {
   /// The same, for a sample taken when the estimate was q_at (see update_inclinometers_at).
   UpdateResult<Scalar, 1> update_compass_at(const Quat& q_at, Scalar yaw, Scalar sigma = Scalar(0));
 
+  /// A heading psi (rad) whose dependence on the attitude error is the given row h_attitude (d psi /
+  /// d delta-theta, body axes), not the Euler yaw's: a magnetometer's heading tilt-compensated with
+  /// the filter's own roll and pitch (heading_jacobian in vector_sensors.hpp). The innovation is
+  /// psi minus the yaw of q_at, wrapped; the compass's gate, sigma (<= 0) and counters.
+  UpdateResult<Scalar, 1> update_heading_at(const Quat& q_at, Scalar yaw, const Vec3& h_attitude,
+                                            Scalar sigma = Scalar(0));
+
   /// Whole attitude as a quaternion (e.g. from a star tracker or a reference system); isotropic
   /// sigma in rad per axis.
   UpdateResult<Scalar, 3> update_attitude(const Quat& q_measured, Scalar sigma = Scalar(0));
@@ -232,6 +239,20 @@ UpdateResult<Scalar, 1> AttitudeFilter<Scalar>::update_compass_at(const Quat& q_
   Eigen::Matrix<Scalar, 1, 6> H = Eigen::Matrix<Scalar, 1, 6>::Zero();
   H.template leftCols<3>() = euler_jacobian(e).template bottomRows<1>();
   const Eigen::Matrix<Scalar, 1, 1> z(wrap_pi(yaw - e.psi));
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_compass;
+  return update<1>(z, H, Eigen::Matrix<Scalar, 1, 1>::Constant(s * s), config_.gate_compass, counters_.compass);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 1> AttitudeFilter<Scalar>::update_heading_at(const Quat& q_at, Scalar yaw, const Vec3& h_attitude,
+                                                                  Scalar sigma) {
+  UpdateResult<Scalar, 1> r;
+  if (!initialised_) return invalid(r, Status::not_initialised, counters_.compass);
+  if (!is_finite(yaw) || !is_finite(sigma) || !is_finite(h_attitude))
+    return invalid(r, Status::non_finite_input, counters_.compass);
+  Eigen::Matrix<Scalar, 1, 6> H = Eigen::Matrix<Scalar, 1, 6>::Zero();
+  H.template leftCols<3>() = h_attitude.transpose();
+  const Eigen::Matrix<Scalar, 1, 1> z(wrap_pi(yaw - euler_from_quaternion(q_at).psi));
   const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_compass;
   return update<1>(z, H, Eigen::Matrix<Scalar, 1, 1>::Constant(s * s), config_.gate_compass, counters_.compass);
 }

@@ -95,6 +95,33 @@ Status heading_from_magnetic_field(const Vector3<Scalar>& m_body, Scalar roll, S
   return Status::ok;
 }
 
+/// The heading's sensitivity to the attitude error when the roll and pitch used to compensate it
+/// are the estimate's own (held fixed): with the true attitude R = R_hat exp([delta x]) the body
+/// field is m_b + m_b x delta to first order, the levelled field h = Ry(pitch) Rx(roll) m_b moves by
+/// T [m_b x] delta, and psi = atan2(-h_y, h_x) by [h_y, -h_x, 0] / (h_x^2 + h_y^2) times that. The
+/// row (d psi / d delta, body axes) replaces the Euler yaw's in the update: a roll or pitch error
+/// then shows in the heading as the field's dip makes it, instead of being fed back as a yaw error.
+/// Status as heading_from_magnetic_field (the same degenerate cases); `row` untouched on failure.
+template <typename Scalar>
+Status heading_jacobian(const Vector3<Scalar>& m_body, Scalar roll, Scalar pitch, Vector3<Scalar>& row,
+                        Scalar min_horizontal_field = vector_sensor_min_fraction<Scalar>()) {
+  if (!is_finite(m_body) || !std::isfinite(roll) || !std::isfinite(pitch)) return Status::non_finite_input;
+  const Scalar mx = m_body.cwiseAbs().maxCoeff();
+  if (!(mx >= std::numeric_limits<Scalar>::min())) return Status::degenerate_vector;
+  const Vector3<Scalar> m = m_body / mx;  // psi depends on the direction only
+  const Scalar sf = std::sin(roll), cf = std::cos(roll), st = std::sin(pitch), ct = std::cos(pitch);
+  Matrix3<Scalar> T;  // Ry(pitch) Rx(roll)
+  T << ct, st * sf, st * cf, Scalar(0), cf, -sf, -st, ct * sf, ct * cf;
+  const Vector3<Scalar> h = T * m;
+  const Scalar h2 = h.x() * h.x() + h.y() * h.y();
+  if (!(std::sqrt(h2) > min_horizontal_field * m.norm())) return Status::degenerate_vector;
+  Matrix3<Scalar> mx_cross;
+  mx_cross << Scalar(0), -m.z(), m.y(), m.z(), Scalar(0), -m.x(), -m.y(), m.x(), Scalar(0);
+  const Eigen::Matrix<Scalar, 1, 3> dpsi_dh(h.y() / h2, -h.x() / h2, Scalar(0));
+  row = (dpsi_dh * T * mx_cross).transpose();
+  return Status::ok;
+}
+
 /// Convenience: the tilt and the true heading from both vectors at once (the tilt from the
 /// specific force compensates the field). Status as the two functions above, tilt first.
 template <typename Scalar>

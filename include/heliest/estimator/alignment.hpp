@@ -25,6 +25,10 @@ class Alignment {
   void inclinometers(Scalar roll, Scalar pitch) { roll_ = roll, pitch_ = pitch, have_tilt_ = true; }
   void compass(Scalar yaw) { yaw_ = yaw, have_yaw_ = true; }
   bool ready() const { return have_tilt_ && have_yaw_; }
+  /// The tilt so far (a magnetometer's heading needs it while aligning).
+  bool has_tilt() const { return have_tilt_; }
+  Scalar roll() const { return roll_; }
+  Scalar pitch() const { return pitch_; }
   Quaternion<Scalar> attitude() const { return quaternion_from_euler(Euler<Scalar>{roll_, pitch_, yaw_}); }
   void reset() { have_tilt_ = have_yaw_ = false; }
 

@@ -21,8 +21,9 @@ enum class SensorHealth : std::uint8_t {
 };
 
 /// Per-sensor accounting. Every sample handed to push() ends in exactly one of: fused, gated,
-/// invalid, saturated, stale, out_of_order, unused, isolated, stuck, dropped (ring full), or still
-/// queued.
+/// invalid, saturated, stale, out_of_order, unused, isolated, stuck, averaged, dropped (ring full),
+/// or still queued. Accelerometer samples count on the inclinometers' slot (the tilt sensor),
+/// magnetometer samples on the compass's (the heading sensor).
 struct SensorStatus {
   std::uint32_t received = 0;      ///< push() calls
   std::uint32_t dropped = 0;       ///< ring buffer full: not stored
@@ -36,6 +37,9 @@ struct SensorStatus {
   std::uint32_t saturated = 0;     ///< IMU: a gyro or accelerometer axis at or beyond its range (lost sample)
   std::uint32_t isolated = 0;      ///< passed the gate while the sensor was failed: tested, not fused
   std::uint32_t stuck = 0;         ///< repeated a stuck value: not fused
+  /// Accelerometer: merged into the average of its window (the attitude-sensor period); the average
+  /// is one sample, whose outcome is counted in the other buckets, the rest of the window here.
+  std::uint32_t averaged = 0;
   std::uint32_t failures = 0;      ///< times the sensor was marked failed (gated persistently)
   std::uint32_t recoveries = 0;    ///< times it recovered (recover_after consistent innovations)
   Status last = Status::not_initialised;  ///< outcome of the latest sample

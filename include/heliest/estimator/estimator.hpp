@@ -1,12 +1,12 @@
 #pragma once
 // heliest::Estimator: the paper's two filters composed into a fixed-rate loop (sections 4-5).
 // Attitude first: gyro increments propagate the indirect attitude filter, inclinometers and compass
-// update it. The translational error-state filter integrates the accelerometers rotated by that
+// (or an accelerometer and a magnetometer, converted to their angles) update it. The translational error-state filter integrates the accelerometers rotated by that
 // attitude, and GPS fixes update it. Dead reckoning runs beside them.
 //
 // This file declares the loop; estimator_control.hpp (the base step, alignment, integrity, the
-// published estimate) and estimator_fusion.hpp (the aiding samples, health and reset policy) define
-// it, ordering the parts (docs/estimator.md, "The parts"): input_queues.hpp, imu_check.hpp,
+// published estimate), estimator_fusion.hpp (the aiding samples, health and reset policy) and
+// estimator_vectors.hpp (the raw accelerometer and magnetometer vectors) define it, ordering the parts (docs/estimator.md, "The parts"): input_queues.hpp, imu_check.hpp,
 // step_history.hpp, sensor_health.hpp, fault_policy.hpp, divergence_monitor.hpp, alignment.hpp,
 // integrity_guard.hpp, accounting.hpp.
 //
@@ -34,6 +34,7 @@
 #include "heliest/estimator/integrity_guard.hpp"
 #include "heliest/estimator/sensor_health.hpp"
 #include "heliest/estimator/step_history.hpp"
+#include "heliest/estimator/vector_average.hpp"
 #include "heliest/translation/translation_filter.hpp"
 
 namespace heliest {
@@ -51,6 +52,10 @@ class Estimator {
   Status config_status() const { return config_status_; }
 
   /// Producer side (one producer per sensor, any thread): false when the sensor's ring is full.
+  /// Samples: ImuSample, InclinometerSample, CompassSample, GpsSample, AccelerometerSample (the tilt
+  /// sensor, averaged over attitude_sensor_period_us, in place of the inclinometers) and
+  /// MagnetometerSample (the heading sensor, tilt-compensated with the attitude at its time, in
+  /// place of the compass). Feed one tilt and one heading source, not both kinds.
   template <typename Sample>
   bool push(const Sample& s) { return inputs_.push(s); }
 
@@ -79,7 +84,7 @@ class Estimator {
 
   // ---- aiding samples (eqs. 14-16): order and staleness, alignment, stuck, gate, health
 
-  void fuse(Sensor k);
+  void fuse(Queue k);
 
   /// Order, staleness (against the IMU's time) and finiteness; true when the sample may be used.
   bool admissible(Sensor k, TimeUs t, bool finite);
@@ -93,6 +98,26 @@ class Estimator {
   /// Inclinometers or compass: align with the sample, or update against the attitude at its time.
   template <typename Align, typename Update>
   void fuse_attitude_sensor(Sensor k, TimeUs t, const Vec3& value, const Align& align, const Update& update);
+
+  /// The same after admissible(): stuck, alignment or the update against the attitude at t.
+  template <typename Align, typename Update>
+  void apply_attitude_sensor(Sensor k, TimeUs t, const Vec3& value, const Align& align, const Update& update);
+
+  // ---- raw vectors (estimator_vectors.hpp): accelerometer as the tilt sensor, magnetometer as
+  // the heading sensor, both through attitude/vector_sensors.hpp
+
+  /// One accelerometer sample: checked (counted invalid when NaN, zero or beyond its range), then
+  /// into the window's average; a completed window is fused as an inclinometer sample.
+  void take_accelerometer(const AccelerometerSample<Scalar>& s);
+
+  /// tilt_from_imu: the IMU sample's own specific force (over its interval dt) into the average.
+  void take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt);
+
+  /// A completed window: roll and pitch of its mean, fused on the inclinometers' slot.
+  void fuse_tilt(const typename VectorAverage<Scalar>::Window& w);
+
+  /// One magnetometer sample: the heading at the roll and pitch of its time, fused as a compass.
+  void fuse_magnetometer(const MagnetometerSample<Scalar>& s);
 
   void fuse_gps(const GpsSample<Scalar>& s);
 
@@ -108,6 +133,9 @@ class Estimator {
 
   /// The attitude at time t: the current one within the current step, else the recorded one.
   Quat attitude_at(TimeUs t, SensorStatus& st);
+
+  /// The same without counting: the recorded attitude of the step containing t, else the current.
+  Quat attitude_record(TimeUs t) const;
 
   // ---- alignment, re-initialisation, integrity
 
@@ -142,6 +170,9 @@ class Estimator {
   bool have_last_[sensor_count] = {};
   Vec3 last_value_[sensor_count] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // the stuck detector's
   ImuInput<Scalar> imu_;
+  VectorAverage<Scalar> tilt_average_;  // accelerometer (or, tilt_from_imu, IMU) specific force
+  TimeUs last_accelerometer_us_ = 0;    // the raw samples' order
+  bool have_accelerometer_ = false;
   TimeUs last_gps_fused_us_ = 0;
   EstimatorMode mode_ = EstimatorMode::waiting_for_attitude;
   Vec3 gps_innovation_ = Vec3::Zero();  // of the latest fix fused or gated
@@ -152,6 +183,7 @@ class Estimator {
 
 #include "heliest/estimator/estimator_control.hpp"
 #include "heliest/estimator/estimator_fusion.hpp"
+#include "heliest/estimator/estimator_vectors.hpp"
 
 #ifdef HELIEST_EXTERN_TEMPLATES
 namespace heliest {

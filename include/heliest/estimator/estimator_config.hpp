@@ -59,13 +59,28 @@ struct EstimatorConfig {
   /// the limit with probability 6.4e-10 per compass sample (1 dof), 6.8e-18 per inclinometer sample.
   Scalar attitude_nis_limit = Scalar(3);
   std::uint16_t attitude_nis_window = 40;
+  // Raw vector sensors (Estimator::push(AccelerometerSample), push(MagnetometerSample)): converted
+  // to the paper's angles by attitude/vector_sensors.hpp and fused as the inclinometers and the
+  // compass (docs/estimator.md, "Raw IMU vectors").
+  /// rad, east positive: true heading = magnetic heading + declination.
+  Scalar magnetic_declination = Scalar(0);
+  /// Take the tilt from the IMU samples' own specific force (their increments or rates averaged over
+  /// attitude_sensor_period_us), so that an IMU alone (PX4's sensor_combined) needs no separate
+  /// accelerometer stream. Accelerometer samples pushed meanwhile are counted unused.
+  bool tilt_from_imu = false;
+  /// rad, roll and pitch of one averaged accelerometer tilt (vibration and manoeuvre acceleration
+  /// dominate it, not the sensor's white noise); 0: attitude.sigma_inclinometer.
+  Scalar sigma_accelerometer_tilt = Scalar(0);
+  /// rad, heading of one magnetometer sample (after tilt compensation); 0: attitude.sigma_compass.
+  Scalar sigma_magnetometer_heading = Scalar(0);
   /// After every step check the quaternion's norm and both P (symmetric, positive diagonal,
   /// Cholesky of the 6x6) and repair what fails (integrity.hpp).
   bool check_integrity = true;
 };
 
-/// Status::ok, or Status::bad_noise when a period, latency, gap, range or the monitor's settings
-/// are out of their domain (the filters validate their own settings).
+/// Status::ok, or Status::bad_noise when a period, latency, gap, range, the monitor's settings, the
+/// declination (outside [-pi, pi] or NaN) or a vector sensor's sigma (negative, NaN or Inf) are out
+/// of their domain (the filters validate their own settings).
 template <typename Scalar>
 constexpr Status validate(const EstimatorConfig<Scalar>& c) {
   const auto pos = [](Scalar x) { return x > Scalar(0) && x < std::numeric_limits<Scalar>::infinity(); };
@@ -74,7 +89,11 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
                   pos(c.gyro_range_per_axis) && pos(c.accelerometer_range_per_axis) &&
                   c.attitude_nis_limit == c.attitude_nis_limit &&  // not NaN
                   c.attitude_nis_window <= 64 && c.inclinometer_health.recover_after > 0 &&
-                  c.compass_health.recover_after > 0 && c.gps_health.recover_after > 0;
+                  c.compass_health.recover_after > 0 && c.gps_health.recover_after > 0 &&
+                  c.magnetic_declination >= Scalar(-pi) && c.magnetic_declination <= Scalar(pi) &&
+                  c.sigma_accelerometer_tilt >= Scalar(0) && c.sigma_magnetometer_heading >= Scalar(0) &&
+                  c.sigma_accelerometer_tilt < std::numeric_limits<Scalar>::infinity() &&
+                  c.sigma_magnetometer_heading < std::numeric_limits<Scalar>::infinity();
   return ok ? Status::ok : Status::bad_noise;
 }
 

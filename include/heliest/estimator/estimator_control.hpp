@@ -4,6 +4,8 @@
 // eqs. 3-5 and 10-13), alignment and re-initialisation, integrity and the published estimate. The
 // fusion of the aiding samples is in estimator_fusion.hpp.
 
+#include <algorithm>
+
 #include "heliest/estimator/estimator.hpp"
 
 namespace heliest {
@@ -26,7 +28,7 @@ const Estimate<Scalar>& Estimator<Scalar, I, A, H>::step(TimeUs now) {
   while (inputs_.imu().pop(s)) process_imu(s);
   // Aligning, every queued sample is due (they are what aligns the attitude).
   const auto next = [&] { return inputs_.next_due(imu_.last_us(), mode_ == EstimatorMode::waiting_for_attitude); };
-  for (Sensor k = next(); k != Sensor::none; k = next()) fuse(k);
+  for (Queue k = next(); k != Queue::none; k = next()) fuse(k);
   if (config_.check_integrity) check_integrity();
   publish(now);
   return estimate_;
@@ -54,8 +56,10 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
   if (v.status != Status::ok) return count(st, v.status, st.invalid);
   if (v.interval == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
   if (mode_ == EstimatorMode::waiting_for_attitude) {
-    imu_.accept(s, v.dt);
-    return count(st, Status::not_initialised, st.unused);
+    imu_.accept(s, v.dt, config_.imu_period_us, config_.max_imu_gap_us);
+    count(st, Status::not_initialised, st.unused);
+    if (config_.tilt_from_imu) take_imu_tilt(s, v.dt);  // the IMU's tilt aligns the attitude
+    return;
   }
   if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
     const ImuSample<Scalar> b = imu_.bridge(v.missing);
@@ -64,7 +68,7 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
   }
   if (const Status ps = propagate(s.delta_theta, s.delta_velocity, s.rates, v.dt); ps != Status::ok)
     return count(st, ps, st.invalid);
-  imu_.accept(s, v.dt);
+  imu_.accept(s, v.dt, config_.imu_period_us, config_.max_imu_gap_us);
   const bool pos = translation_.initialised();
   const Vec3 zero = Vec3::Zero();
   history_.record({s.time_us, v.dt, attitude_.quaternion(), pos ? translation_.position() : zero,
@@ -72,6 +76,7 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
   ++estimate_.steps;
   st.last_time_us = s.time_us;
   count(st, Status::ok, st.fused);
+  if (config_.tilt_from_imu) take_imu_tilt(s, v.dt);  // after the step: its attitude is recorded
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -99,7 +104,12 @@ void Estimator<Scalar, I, A, H>::start_translation(const GpsSample<Scalar>& s) {
   SensorStatus& st = status(Sensor::gps);
   const auto& c = config_.translation;
   Vector6<Scalar> d = initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity);
-  const Vec3 u0 = carry_.release(s.time_us, d);
+  // The fix's own accuracy, where it states one, when it is worse than the configured start.
+  const Scalar sh = s.sigma, sv = s.sigma_down > Scalar(0) ? s.sigma_down : s.sigma;
+  for (int i = 0; i < 3; ++i) d(i) = std::max(d(i), (i < 2 ? sh * sh : sv * sv));
+  const bool fix_velocity = s.velocity_sigma > Scalar(0) && !carry_.active();
+  Vec3 u0 = carry_.release(s.time_us, d);
+  if (fix_velocity) u0 = s.velocity, d.template tail<3>().setConstant(s.velocity_sigma * s.velocity_sigma);
   if (const Status ts = translation_.initialise(s.position, u0, Matrix6<Scalar>(d.asDiagonal())); ts != Status::ok)
     return count(st, ts, st.invalid);
   dr_.initialise_position(s.position);  // the unaided baseline restarts at rest
@@ -116,6 +126,7 @@ void Estimator<Scalar, I, A, H>::reinitialise() {
   if (translation_.initialised()) carry_.capture(imu_.last_us(), translation_.velocity(), mean, a, span, q);
   else carry_.cancel();
   attitude_.reset(), translation_.reset(), dr_.reset(), alignment_.reset(), history_.clear();
+  if (config_.tilt_from_imu) tilt_average_.reset();  // the window would span the gap
   mode_ = EstimatorMode::waiting_for_attitude;
   ++estimate_.reinitialisations;
 }

@@ -8,16 +8,22 @@
 namespace heliest {
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-void Estimator<Scalar, I, A, H>::fuse(Sensor k) {
-  if (k == Sensor::inclinometer) {
+void Estimator<Scalar, I, A, H>::fuse(Queue k) {
+  if (k == Queue::accelerometer) {
+    take_accelerometer(*inputs_.accelerometer().front());
+    inputs_.accelerometer().pop();
+  } else if (k == Queue::magnetometer) {
+    fuse_magnetometer(*inputs_.magnetometer().front());
+    inputs_.magnetometer().pop();
+  } else if (k == Queue::inclinometer) {
     const InclinometerSample<Scalar>& s = *inputs_.inclinometer().front();
     fuse_attitude_sensor(
-        k, s.time_us, Vec3(s.roll, s.pitch, Scalar(0)), [&] { alignment_.inclinometers(s.roll, s.pitch); },
+        Sensor::inclinometer, s.time_us, Vec3(s.roll, s.pitch, Scalar(0)), [&] { alignment_.inclinometers(s.roll, s.pitch); },
         [&](auto& f, const Quat& q) { return f.update_inclinometers_at(q, s.roll, s.pitch); });
     inputs_.inclinometer().pop();
-  } else if (k == Sensor::compass) {
+  } else if (k == Queue::compass) {
     const CompassSample<Scalar>& s = *inputs_.compass().front();
-    fuse_attitude_sensor(k, s.time_us, Vec3(s.yaw, Scalar(0), Scalar(0)), [&] { alignment_.compass(s.yaw); },
+    fuse_attitude_sensor(Sensor::compass, s.time_us, Vec3(s.yaw, Scalar(0), Scalar(0)), [&] { alignment_.compass(s.yaw); },
                          [&](auto& f, const Quat& q) { return f.update_compass_at(q, s.yaw); });
     inputs_.compass().pop();
   } else {
@@ -49,7 +55,13 @@ template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 template <typename Align, typename Update>
 void Estimator<Scalar, I, A, H>::fuse_attitude_sensor(Sensor k, TimeUs t, const Vec3& value, const Align& align,
                                                       const Update& update) {
-  if (!admissible(k, t, is_finite(value))) return;
+  if (admissible(k, t, is_finite(value))) apply_attitude_sensor(k, t, value, align, update);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+template <typename Align, typename Update>
+void Estimator<Scalar, I, A, H>::apply_attitude_sensor(Sensor k, TimeUs t, const Vec3& value, const Align& align,
+                                                       const Update& update) {
   mark_used(k, t);
   if (mode_ == EstimatorMode::waiting_for_attitude) return align(), try_align(k);
   if (stuck(k, value)) return;
@@ -60,7 +72,12 @@ void Estimator<Scalar, I, A, H>::fuse_attitude_sensor(Sensor k, TimeUs t, const 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::fuse_gps(const GpsSample<Scalar>& s) {
   SensorStatus& st = status(Sensor::gps);
-  if (!admissible(Sensor::gps, s.time_us, is_finite(s.position) && is_finite(s.sigma))) return;
+  const bool finite = is_finite(s.position) && is_finite(s.sigma) && is_finite(s.sigma_down) &&
+                      is_finite(s.velocity) && is_finite(s.velocity_sigma);
+  if (!admissible(Sensor::gps, s.time_us, finite)) return;
+  // An accuracy is positive (0: unknown, the configured one; no velocity): a negative one is bad input.
+  if (s.sigma < Scalar(0) || s.sigma_down < Scalar(0) || s.velocity_sigma < Scalar(0))
+    return count(st, Status::bad_noise, st.invalid);
   if (mode_ == EstimatorMode::waiting_for_attitude) return count(st, Status::not_initialised, st.unused);
   mark_used(Sensor::gps, s.time_us);
   if (mode_ == EstimatorMode::waiting_for_position) return start_translation(s);
@@ -70,10 +87,20 @@ void Estimator<Scalar, I, A, H>::fuse_gps(const GpsSample<Scalar>& s) {
   // Late fixes are exact (the error dynamics are linear): TranslationFilter::update_gps_delayed.
   const Scalar tau = history_.time_since(j, s.time_us);
   const Vec3 r_fix = history_.position_at(j, s.time_us), r0 = translation_.position(), u0 = translation_.velocity();
-  const bool fused = fuse_with_health(Sensor::gps, translation_, [&](auto& f) {
-    const auto r = f.update_gps_delayed(s.position, r_fix, tau, s.sigma);
-    if (r.status == Status::ok || r.status == Status::rejected_by_gate) gps_innovation_ = r.innovation;
-    return r;
+  // With velocity (and a full covariance): one 6-row update at the fix's time; in fixed-gain mode the
+  // velocity is not used (the steady-state gain is the position-only one) and is counted.
+  const bool with_velocity = s.velocity_sigma > Scalar(0) && !config_.translation.fixed_gain;
+  if (s.velocity_sigma > Scalar(0) && config_.translation.fixed_gain) translation_.count_velocity_ignored();
+  const auto keep = [&](const auto& r) {
+    if (r.status == Status::ok || r.status == Status::rejected_by_gate) gps_innovation_ = r.innovation.template head<3>();
+  };
+  const bool fused = with_velocity ? fuse_with_health(Sensor::gps, translation_, [&](auto& f) {
+    const auto r = f.update_gps_fix_delayed(s.position, r_fix, s.velocity, history_.velocity_at(j, s.time_us), tau,
+                                            s.sigma, s.sigma_down, s.velocity_sigma);
+    return keep(r), r;
+  }) : fuse_with_health(Sensor::gps, translation_, [&](auto& f) {
+    const auto r = f.update_gps_delayed(s.position, r_fix, tau, s.sigma, s.sigma_down);
+    return keep(r), r;
   });
   if (!fused) return;
   last_gps_fused_us_ = s.time_us;
@@ -117,10 +144,14 @@ void Estimator<Scalar, I, A, H>::reopen_attitude() {
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 auto Estimator<Scalar, I, A, H>::attitude_at(TimeUs t, SensorStatus& st) -> Quat {
+  if (history_.at_or_after(t) > 0) ++st.late;
+  return attitude_record(t);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+auto Estimator<Scalar, I, A, H>::attitude_record(TimeUs t) const -> Quat {
   const long j = history_.at_or_after(t);
-  if (j <= 0) return attitude_.quaternion();
-  ++st.late;
-  return history_.back(std::size_t(j)).q;
+  return j <= 0 ? attitude_.quaternion() : history_.back(std::size_t(j)).q;
 }
 
 }  // namespace heliest

@@ -2,6 +2,14 @@
 // The IMU front end: validation of one IMU sample before it may drive a step, the classification
 // of the interval since the previous one (on time, lost frames to bridge, a gap too long to
 // bridge), and the bridge itself (the last accepted sample held over the lost frames).
+//
+// The interval of a sample. A sample's own dt, when it has one (> 0), is its interval. A sample
+// with dt 0 takes it from the time tags: the time since the previous accepted sample (the first
+// one: the configured period). Real IMUs jitter (a 250 Hz IMU on a busy autopilot, +-10 %), so
+// the time tags' interval is taken as it is up to 1.5 periods; beyond, frames were lost: the sample
+// covers one period and the rest is bridged. The period there is the running mean of the intervals
+// seen (an exponential average over about 8 samples, starting at the configured one), so an IMU
+// at another rate than configured (286 Hz, 1 kHz) is followed after a few samples.
 
 #include "heliest/common/finite.hpp"
 #include "heliest/common/status.hpp"
@@ -57,14 +65,35 @@ class ImuInput {
     Verdict v;
     if (!time_in_range(s.time_us)) return v.status = Status::bad_time, v;
     if (have_ && s.time_us <= last_.time_us) return v.status = Status::out_of_order, v;
-    v.dt = s.dt > Scalar(0) ? s.dt : seconds<Scalar>(nominal_period_us);
+    v.dt = interval_of(s, nominal_period_us);
     v.status = check_imu(s, v.dt, gyro_range_per_axis, accelerometer_range_per_axis);
     if (v.status == Status::ok && have_)
       v.interval = classify_interval(last_.time_us, s.time_us, v.dt, max_gap_us, v.missing);
     return v;
   }
 
-  void accept(const ImuSample<Scalar>& s, Scalar dt) { last_ = s, last_dt_ = dt, have_ = true; }
+  /// The interval a sample covers: its own dt, or from the time tags (see the top of this file).
+  Scalar interval_of(const ImuSample<Scalar>& s, TimeUs nominal_period_us) const {
+    if (s.dt > Scalar(0)) return s.dt;
+    const Scalar period = period_ > Scalar(0) ? period_ : seconds<Scalar>(nominal_period_us);
+    if (!have_) return period;
+    const Scalar interval = seconds<Scalar>(s.time_us - last_.time_us);
+    return interval <= Scalar(1.5) * period ? interval : period;
+  }
+
+  /// Accepts s (its interval dt) as the previous sample of the next; a sample without its own dt
+  /// updates the running period with its time tags' interval (gaps of max_gap_us or more excluded).
+  void accept(const ImuSample<Scalar>& s, Scalar dt, TimeUs nominal_period_us = 0, TimeUs max_gap_us = 0) {
+    if (s.dt <= Scalar(0) && nominal_period_us > 0) {
+      if (!(period_ > Scalar(0))) period_ = seconds<Scalar>(nominal_period_us);
+      if (have_ && s.time_us - last_.time_us < max_gap_us)
+        period_ += (seconds<Scalar>(s.time_us - last_.time_us) - period_) / Scalar(8);
+    }
+    last_ = s, last_dt_ = dt, have_ = true;
+  }
+
+  /// s: the running period of samples without their own dt (0 before the first).
+  Scalar period() const { return period_; }
 
   /// The last accepted sample held over `missing` seconds: rates as they are, increments scaled
   /// by missing / its interval. Its time and dt are left as they were (the caller has `missing`).
@@ -82,6 +111,7 @@ class ImuInput {
  private:
   ImuSample<Scalar> last_;
   Scalar last_dt_ = Scalar(0);
+  Scalar period_ = Scalar(0);
   bool have_ = false;
 };
 

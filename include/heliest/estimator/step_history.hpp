@@ -63,6 +63,12 @@ class StepHistory {
     return e.r - e.u * delta + e.a * (delta * delta / Scalar(2));
   }
 
+  /// The nominal velocity at t inside step j (the step's acceleration is constant over it).
+  Vec3 velocity_at(long j, TimeUs t) const {
+    const Step& e = back(std::size_t(j));
+    return e.u - e.a * seconds<Scalar>(e.time_us - t);
+  }
+
   /// A correction (dr, du) of the newest step, made by a fix tau seconds before it inside step j,
   /// carried into steps j..0: at tau_i after the fix it is Phi(tau_i) times the one at the fix, i.e.
   /// position dr - du (tau - tau_i), velocity du.

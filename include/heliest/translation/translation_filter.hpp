@@ -47,7 +47,8 @@ namespace heliest {
 struct TranslationCounters {
   std::uint32_t propagations = 0;
   std::uint32_t rejected_propagations = 0;
-  UpdateCounters gps;
+  UpdateCounters gps;  ///< fixes (with or without velocity), each one update
+  std::uint32_t gps_velocity_ignored = 0;  ///< fixes whose velocity was not used (fixed-gain mode)
 };
 
 template <typename Scalar>
@@ -90,9 +91,11 @@ class TranslationFilter {
 
   // ---- GPS update (eqs. 14-16) --------------------------------------------------------------
 
-  /// A GPS position fix in the local NED frame (m). sigma (m per axis) <= 0 uses the configured one;
-  /// in fixed-gain mode sigma is ignored (the gain was computed for config.sigma_gps).
-  UpdateResult<Scalar, 3> update_gps(const Vec3& position_nav, Scalar sigma = Scalar(0));
+  /// A GPS position fix in the local NED frame (m). sigma (m, north and east: the receiver's
+  /// horizontal accuracy) <= 0 uses the configured one; sigma_down (m, the vertical accuracy) <= 0
+  /// uses sigma's. R = diag(sigma^2, sigma^2, sigma_down^2). In fixed-gain mode both are ignored (the
+  /// gain was computed for config.sigma_gps).
+  UpdateResult<Scalar, 3> update_gps(const Vec3& position_nav, Scalar sigma = Scalar(0), Scalar sigma_down = Scalar(0));
 
   /// A GPS fix valid tau seconds ago (it arrived late), at which time the nominal position was
   /// position_at_fix. Fused exactly as if it had been fused on time and the filter then propagated
@@ -101,7 +104,21 @@ class TranslationFilter {
   /// carried forward again; the correction is Phi(tau) times the correction at the fix. Valid while
   /// no other update came in between (this filter has no other kind).
   UpdateResult<Scalar, 3> update_gps_delayed(const Vec3& position_nav, const Vec3& position_at_fix, Scalar tau,
-                                             Scalar sigma = Scalar(0));
+                                             Scalar sigma = Scalar(0), Scalar sigma_down = Scalar(0));
+
+  /// A GPS fix with position and NED velocity (m/s, accuracy velocity_sigma > 0 per axis), valid tau
+  /// seconds ago, when the nominal state was position_at_fix, velocity_at_fix: one 6-row update
+  /// (H = I6, R = diag(sigma^2, sigma^2, sigma_down^2, velocity_sigma^2 I3)) at the fix's time, exact
+  /// as update_gps_delayed is (the prior at the fix recovered from the present one, updated, carried
+  /// forward). Gate: config.gate_gps_with_velocity (6 dof). Not in fixed-gain mode (there the gain
+  /// is the position-only steady state): Status::bad_noise, nothing changed; the Estimator then
+  /// fuses the position alone and counts the velocity in counters().gps_velocity_ignored.
+  UpdateResult<Scalar, 6> update_gps_fix_delayed(const Vec3& position_nav, const Vec3& position_at_fix,
+                                                 const Vec3& velocity_nav, const Vec3& velocity_at_fix, Scalar tau,
+                                                 Scalar sigma, Scalar sigma_down, Scalar velocity_sigma);
+
+  /// Counts a fix's velocity not used (fixed-gain mode; the caller's decision).
+  void count_velocity_ignored() { ++counters_.gps_velocity_ignored; }
 
   // ---- accessors ------------------------------------------------------------------------
 
@@ -148,9 +165,20 @@ class TranslationFilter {
     return (Pn + Pn.transpose()) / Scalar(2);
   }
 
+  /// The same for H = I6 (a position and velocity fix).
+  static Mat6 joseph6(const Mat6& P, const Mat6& K, const Mat6& R) {
+    const Mat6 IKH = Mat6::Identity() - K;
+    Mat6 Pn = IKH * P * IKH.transpose() + K * R * K.transpose();
+    return (Pn + Pn.transpose()) / Scalar(2);
+  }
+
+  /// Phi(tau) and Q(tau) of one interval (eq. 5), for the late-fix updates.
+  void transition(Scalar tau, Mat6& Phi, Mat6& Phi_inv, Mat6& Q) const;
+
   /// Feeds the estimated error dx back into the nominal state (feedback form) and takes P, unless
   /// anything came out non-finite, in which case nothing changes.
-  UpdateResult<Scalar, 3> commit(UpdateResult<Scalar, 3>& r, const Vector6<Scalar>& dx, const Mat6& P) {
+  template <int M>
+  UpdateResult<Scalar, M> commit(UpdateResult<Scalar, M>& r, const Vector6<Scalar>& dx, const Mat6& P) {
     const Vec3 r_new = motion_.r + dx.template head<3>(), u_new = motion_.u + dx.template tail<3>();
     if (!is_finite(P) || !is_finite(r_new) || !is_finite(u_new)) return invalid(r, Status::non_finite_input);
     motion_.r = r_new;
@@ -160,14 +188,17 @@ class TranslationFilter {
     return r;
   }
 
-  UpdateResult<Scalar, 3> invalid(UpdateResult<Scalar, 3> r, Status s) {
+  template <int M>
+  UpdateResult<Scalar, M> invalid(UpdateResult<Scalar, M> r, Status s) {
     r.status = s;
     ++counters_.gps.invalid;
     return r;
   }
 
-  bool gated(UpdateResult<Scalar, 3>& r) {
-    if (config_.gate_gps > Scalar(0) && !(r.nis <= config_.gate_gps)) {
+  template <int M>
+  bool gated(UpdateResult<Scalar, M>& r) {
+    const Scalar gate = M == 6 ? config_.gate_gps_with_velocity : config_.gate_gps;
+    if (gate > Scalar(0) && !(r.nis <= gate)) {
       r.status = Status::rejected_by_gate;
       ++counters_.gps.gated;
       return true;
@@ -187,6 +218,13 @@ class TranslationFilter {
   }
 
   UpdateResult<Scalar, 3> update_fixed_gain(UpdateResult<Scalar, 3>& r);
+
+  /// R of a position fix: diag(sigma^2, sigma^2, sigma_down^2); sigma <= 0: config.sigma_gps,
+  /// sigma_down <= 0: the horizontal one.
+  Mat3 position_noise(Scalar sigma, Scalar sigma_down) const {
+    const Scalar h = sigma > Scalar(0) ? sigma : config_.sigma_gps, v = sigma_down > Scalar(0) ? sigma_down : h;
+    return Vec3(h * h, h * h, v * v).asDiagonal();
+  }
 
   /// Propagates P (eq. 13) over dt after the nominal state has been.
   void advance_covariance(Scalar dt);
@@ -243,16 +281,17 @@ Status TranslationFilter<Scalar>::propagate_increment(const Vec3& delta_velocity
 }
 
 template <typename Scalar>
-UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps(const Vec3& position_nav, Scalar sigma) {
+UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps(const Vec3& position_nav, Scalar sigma,
+                                                              Scalar sigma_down) {
   UpdateResult<Scalar, 3> r;
   if (!initialised_) return invalid(r, Status::not_initialised);
-  if (!is_finite(position_nav) || !is_finite(sigma)) return invalid(r, Status::non_finite_input);
+  if (!is_finite(position_nav) || !is_finite(sigma) || !is_finite(sigma_down))
+    return invalid(r, Status::non_finite_input);
   // Innovation z - H x_m; the error estimate is -K times it (delta-r = r_m - r_t), so the feedback
   // x_m -= delta-x_hat adds K times it.
   r.innovation = position_nav - motion_.r;
   if (config_.fixed_gain) return update_fixed_gain(r);
-  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
-  const Mat3 R = Mat3::Identity() * (s * s);
+  const Mat3 R = position_noise(sigma, sigma_down);
   r.S = P_.template topLeftCorner<3, 3>() + R;  // H P H^T + R with H = [I 0]
   r.S = symmetric_part(r.S);
   const Eigen::LLT<Mat3> llt(r.S);
@@ -266,57 +305,10 @@ UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps(const Vec3& positi
 }
 
 template <typename Scalar>
-UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps_delayed(const Vec3& position_nav,
-                                                                      const Vec3& position_at_fix, Scalar tau,
-                                                                      Scalar sigma) {
-  UpdateResult<Scalar, 3> r;
-  if (!initialised_) return invalid(r, Status::not_initialised);
-  if (!is_finite(position_nav) || !is_finite(position_at_fix) || !is_finite(sigma) || !is_finite(tau))
-    return invalid(r, Status::non_finite_input);
-  if (!(tau >= Scalar(0))) return invalid(r, Status::bad_dt);
-  r.innovation = position_nav - position_at_fix;
-  const Scalar q = config_.sigma_q * config_.sigma_q;
-  const Mat3 I = Mat3::Identity();
-  if (config_.fixed_gain) {
-    if (!(tau <= since_fix_)) return invalid(r, Status::stale_sample);  // older than the last fused fix
-    const Matrix2<Scalar> Pg = steady_prior(since_fix_ - tau);
-    const Scalar S = Pg(0, 0) + config_.sigma_gps * config_.sigma_gps;
-    r.S = I * S;
-    r.nis = r.innovation.squaredNorm() / S;
-    if (gated(r)) return r;
-    const Vec3 dr = steady_.K(0) * r.innovation, du = steady_.K(1) * r.innovation;
-    motion_.r += dr + du * tau;
-    motion_.u += du;
-    since_fix_ = tau;
-    P_ = per_axis(steady_prior(tau));
-    ++counters_.gps.accepted;
-    return r;
-  }
-  Mat6 Phi = Mat6::Identity(), Phi_inv = Mat6::Identity(), Q;
-  Phi.template topRightCorner<3, 3>() = I * tau;
-  Phi_inv.template topRightCorner<3, 3>() = -I * tau;
-  Q << I * (q * tau * tau * tau / Scalar(3)), I * (q * tau * tau / Scalar(2)), I * (q * tau * tau / Scalar(2)),
-      I * (q * tau);
-  Mat6 Pg = Phi_inv * (P_ - Q) * Phi_inv.transpose();
-  Pg = symmetric_part(Pg);
-  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps;
-  const Mat3 R = I * (s * s);
-  r.S = Pg.template topLeftCorner<3, 3>() + R;
-  const Eigen::LLT<Mat3> llt(r.S);
-  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
-  r.nis = r.innovation.dot(llt.solve(r.innovation));
-  if (gated(r)) return r;
-  // K = Pg H^T S^-1 = (S^-1 H Pg)^T, column by column (solve_columns: no blocked solver).
-  const Eigen::Matrix<Scalar, 6, 3> K = solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template topRows<3>())).transpose();
-  Mat6 P = Phi * joseph(Pg, K, R) * Phi.transpose() + Q;
-  P = symmetric_part(P);
-  return commit(r, Phi * (K * r.innovation), P);
-}
-
-template <typename Scalar>
 Status TranslationFilter<Scalar>::set_config(const Config& c) {
   const auto pos = [](Scalar x) { return x > Scalar(0) && std::isfinite(x); };
   if (!(pos(c.sigma_q) && pos(c.sigma_gps) && std::isfinite(c.gravity) && std::isfinite(c.gate_gps) &&
+        std::isfinite(c.gate_gps_with_velocity) &&
         pos(c.gps_period) && pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.max_specific_force) &&
         pos(c.orthonormal_tolerance) && pos(c.initial_sigma_position) && pos(c.initial_sigma_velocity)))
     return Status::bad_noise;
@@ -391,6 +383,12 @@ void TranslationFilter<Scalar>::advance_covariance(Scalar dt) {
   P_.template bottomLeftCorner<3, 3>() = B_new.transpose();
   P_.template bottomRightCorner<3, 3>().diagonal().array() += q * dt;
 }
+
+}  // namespace heliest
+
+#include "heliest/translation/translation_filter_gps.hpp"
+
+namespace heliest {
 
 #ifdef HELIEST_EXTERN_TEMPLATES
 // Instantiated once, in the project's heliest_instances library (src/instances/).

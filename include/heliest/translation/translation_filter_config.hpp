@@ -20,6 +20,8 @@ struct TranslationFilterConfig {
 
   // Innovation gate on the GPS NIS: chi-square, 3 degrees of freedom, 99.9 %. <= 0 accepts everything.
   Scalar gate_gps = Scalar(chi_square_999[3]);
+  // The same for a fix with velocity (position and velocity, 6 degrees of freedom, 99.9 %).
+  Scalar gate_gps_with_velocity = Scalar(chi_square_999[6]);
 
   // Initial error covariance (diagonal), used by initialise() without an explicit P0.
   Scalar initial_sigma_position = Scalar(1.0);  ///< m per axis
