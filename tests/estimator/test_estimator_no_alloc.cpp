@@ -14,7 +14,9 @@
 namespace heliest::test {
 namespace {
 
-template <typename S>
+/// raw: the accelerometer and magnetometer vectors (averaged, converted) in place of the angle
+/// sensors, and GPS fixes with velocity (the 6-row update).
+template <typename S, bool raw = false>
 void run() {
   SensorFeed feed(9, Eigen::Vector3d::Zero());
   EstimatorConfig<S> cfg;
@@ -35,11 +37,21 @@ void run() {
       auto s = imu[std::size_t(k)];
       s.time_us += offset;
       est->push(s);
-      if (k % 10 == 0) {
-        est->push(InclinometerSample<S>{s.time_us, S(0.2), S(0)});
-        est->push(CompassSample<S>{s.time_us, S(0.3)});
+      if (raw) {
+        est->push(AccelerometerSample<S>{s.time_us, Vector3<S>(S(0), S(-1.9), S(-9.6))});
+        if (k % 5 == 0) est->push(MagnetometerSample<S>{s.time_us, Vector3<S>(S(0.2), S(-0.06), S(0.45))});
+        if (k % 100 == 0) {
+          GpsSample<S> g{s.time_us - 2000, Vector3<S>::Zero(), S(2), S(3)};
+          g.velocity_sigma = S(0.2);
+          est->push(g);
+        }
+      } else {
+        if (k % 10 == 0) {
+          est->push(InclinometerSample<S>{s.time_us, S(0.2), S(0)});
+          est->push(CompassSample<S>{s.time_us, S(0.3)});
+        }
+        if (k % 100 == 0) est->push(GpsSample<S>{s.time_us - 2000, Vector3<S>::Zero(), S(0)});
       }
-      if (k % 100 == 0) est->push(GpsSample<S>{s.time_us - 2000, Vector3<S>::Zero(), S(0)});
       const auto& e = est->step(s.time_us);
       if (e.steps == 0) std::abort();
     }
@@ -48,10 +60,15 @@ void run() {
   EXPECT_EQ(r.news, 0) << "operator new called";
   EXPECT_EQ(r.eigen, 0) << "Eigen heap allocation";
   EXPECT_EQ(est->estimate().imu.received, 100000u);
+  if (raw) {
+    EXPECT_GT(est->estimate().inclinometer.fused + est->estimate().compass.fused, 0u);
+  }
 }
 
 TEST(EstimatorNoAllocation, HundredThousandStepsDouble) { run<double>(); }
 TEST(EstimatorNoAllocation, HundredThousandStepsFloat) { run<float>(); }
+TEST(EstimatorNoAllocation, RawVectorsAndGpsVelocityDouble) { run<double, true>(); }
+TEST(EstimatorNoAllocation, RawVectorsAndGpsVelocityFloat) { run<float, true>(); }
 
 }  // namespace
 }  // namespace heliest::test

@@ -15,6 +15,7 @@
 #include "heliest/estimator/integrity_guard.hpp"
 #include "heliest/estimator/sensor_health.hpp"
 #include "heliest/estimator/step_history.hpp"
+#include "heliest/estimator/vector_average.hpp"
 #include "support.hpp"
 
 namespace heliest::test {
@@ -421,6 +422,85 @@ TEST(StatusCodes, AnIndefiniteInitialCovarianceIsBadCovarianceNotSingularInnovat
   EXPECT_EQ(t.initialise(Vector3<double>::Zero(), Vector3<double>::Zero(), P), Status::bad_covariance);
   EXPECT_STREQ(to_string(Status::bad_covariance), "covariance not symmetric positive definite");
   EXPECT_STREQ(to_string(Status::isolated), "sensor isolated: tested, not fused");
+}
+
+// ---- raw inputs: queues, the IMU interval from time tags, the vector average -------------------
+
+TEST(InputQueues, RawVectorsCountOnTheAngleSensorsSlotsAndAreOrderedWithThem) {
+  InputQueues<double, 4, 2> q;
+  q.push(AccelerometerSample<double>{200, Vector3<double>(0, 0, -9.8)});
+  q.push(MagnetometerSample<double>{100, Vector3<double>(0.2, 0, 0.4)});
+  q.push(CompassSample<double>{150, 0.0});
+  EXPECT_EQ(q.received(Sensor::inclinometer), 1u);  // the accelerometer is the tilt sensor
+  EXPECT_EQ(q.received(Sensor::compass), 2u);       // the magnetometer the heading sensor
+  EXPECT_EQ(q.next_due(1000, false), Queue::magnetometer);
+  q.magnetometer().pop();
+  EXPECT_EQ(q.next_due(1000, false), Queue::compass);
+  q.compass().pop();
+  EXPECT_EQ(q.next_due(199, false), Queue::none);
+  EXPECT_EQ(q.next_due(200, false), Queue::accelerometer);
+  q.note_derived(Sensor::inclinometer);
+  EXPECT_EQ(q.received(Sensor::inclinometer), 2u);
+}
+
+TEST(ImuInput, WithoutItsOwnDtASampleTakesTheTimeTagsInterval) {
+  ImuInput<double> in;
+  const double range = 100 * deg, acc = 10 * g0;
+  ImuSample<double> s;
+  s.rates = true;
+  s.time_us = 1000000;
+  auto v = in.admit(s, 4000, range, acc, 200000);
+  EXPECT_EQ(v.dt, 0.004);  // the first: the configured period
+  in.accept(s, v.dt, 4000, 200000);
+  // Jitter: 4.4 ms and 3.6 ms are taken as they are, on time.
+  s.time_us += 4400;
+  v = in.admit(s, 4000, range, acc, 200000);
+  EXPECT_NEAR(v.dt, 0.0044, 1e-15);
+  EXPECT_EQ(v.interval, ImuInterval::on_time);
+  in.accept(s, v.dt, 4000, 200000);
+  EXPECT_NEAR(in.period(), 0.004 + (0.0044 - 0.004) / 8, 1e-15);  // the running mean moves by 1/8
+  s.time_us += 3600;
+  v = in.admit(s, 4000, range, acc, 200000);
+  EXPECT_NEAR(v.dt, 0.0036, 1e-15);
+  in.accept(s, v.dt, 4000, 200000);
+  // 12.8 ms: beyond 1.5 periods, lost frames: the sample covers one (running) period.
+  const double p = in.period();
+  s.time_us += 12800;
+  v = in.admit(s, 4000, range, acc, 200000);
+  EXPECT_EQ(v.interval, ImuInterval::lost_frames);
+  EXPECT_NEAR(v.dt, p, 1e-15);
+  EXPECT_NEAR(v.missing, 0.0128 - p, 1e-12);
+  in.accept(s, v.dt, 4000, 200000);
+  // A sample with its own dt keeps it.
+  s.dt = 0.0041;
+  EXPECT_EQ(in.admit(s, 4000, range, acc, 200000).status, Status::out_of_order);
+  s.time_us += 4100;
+  EXPECT_EQ(in.admit(s, 4000, range, acc, 200000).dt, 0.0041);
+}
+
+TEST(VectorAverage, WindowsOfOnePeriodWithTheirWeightedMeanTime) {
+  VectorAverage<double> avg;
+  const TimeUs period = 100000;
+  // 25 samples at 250 Hz in [0, 100 ms), the value k at sample k: the mean is 12, at 48 ms.
+  for (int k = 0; k < 25; ++k)
+    EXPECT_FALSE(avg.add(k * 4000, k * 4000, Vector3<double>::Constant(k), 1.0, period));
+  EXPECT_EQ(avg.pending(), 25u);
+  EXPECT_TRUE(avg.add(100000, 100000, Vector3<double>::Constant(100), 1.0, period));  // opens the next
+  EXPECT_EQ(avg.done().samples, 25u);
+  EXPECT_EQ(avg.done().time_us, 48000);
+  EXPECT_NEAR(avg.done().mean.x(), 12.0, 1e-12);
+  EXPECT_EQ(avg.pending(), 1u);
+  // Weighted: an increment of weight 3 (its interval) counts three times a weight-1 sample.
+  EXPECT_FALSE(avg.add(150000, 150000, Vector3<double>::Constant(3 * 4.0), 3.0, period));
+  EXPECT_TRUE(avg.add(200000, 200000, Vector3<double>::Zero(), 1.0, period));
+  // (100 + 12) / 4 = 28; time (100 ms + 3 x 150 ms) / 4 = 137.5 ms.
+  EXPECT_NEAR(avg.done().mean.x(), 28.0, 1e-12);
+  EXPECT_EQ(avg.done().time_us, 137500);
+  // After a gap of more than a period the next window starts at the sample that ends it.
+  EXPECT_TRUE(avg.add(750000, 750000, Vector3<double>::Zero(), 1.0, period));
+  EXPECT_FALSE(avg.add(849000, 849000, Vector3<double>::Zero(), 1.0, period));
+  EXPECT_TRUE(avg.add(850000, 850000, Vector3<double>::Zero(), 1.0, period));
+  EXPECT_EQ(avg.done().samples, 2u);
 }
 
 }  // namespace

@@ -196,9 +196,11 @@ std::vector<double> tags(double rate_hz, double seconds, double jitter, std::uin
   return t;
 }
 
-// Noise-free, the errors are the integration scheme's alone: over 5 s of the turn (rates about
-// 0.1 rad/s, 2 m/s^2) well below 1 mrad and 0.02 m/s. Integrating each sample over the configured
-// 10 ms instead (the old behaviour) would be off by tens of mrad and metres per second.
+// Noise-free, the errors are the integration schemes' alone (second order): over 5 s of the turn
+// (rates about 0.1 rad/s, 2 m/s^2) they come out near 1e-7 rad and 1e-5 m/s; the bounds, 1e-5 rad
+// and 5e-4 m/s, leave a factor 20 or more. Integrating each sample over the configured period
+// instead breaks them: with a 4 ms period and +-10 % jitter by 6e-5 rad and 2e-3 m/s, with the
+// default 10 ms at 286 Hz or 1 kHz by radians and tens of metres per second.
 TEST(ImuFromTimeTags, Jittered250HzIsNotLostFrames) {
   for (const bool rates : {true, false}) {
     const ImuRun r = run_imu(tags(250, 5, 0.1, 21), rates, 4000, 0.004);
@@ -206,26 +208,24 @@ TEST(ImuFromTimeTags, Jittered250HzIsNotLostFrames) {
                 r.attitude, r.velocity, r.gaps);
     EXPECT_EQ(r.gaps, 0u);
     EXPECT_EQ(r.steps, 1250u);
-    EXPECT_LT(r.attitude, 1e-3);
-    EXPECT_LT(r.velocity, 0.02);
+    EXPECT_LT(r.attitude, 1e-5);
+    EXPECT_LT(r.velocity, 5e-4);
   }
 }
 
 TEST(ImuFromTimeTags, At286HzAnd1kHzWithTheDefaultPeriod) {
-  // 286 Hz, the configured period left at 10 ms: the first sample is integrated over 10 ms (from a
-  // state 10 ms before it), the rest over their time tags' intervals.
+  // 286 Hz and 1 kHz, the configured period left at 10 ms: the first sample is integrated over
+  // 10 ms (it covers the 10 ms from the initial state), the rest over their time tags' intervals.
   for (const bool rates : {true, false}) {
     const ImuRun a = run_imu(tags(286, 5, 0.0, 22), rates, 10000, 0.01);
     const ImuRun b = run_imu(tags(1000, 5, 0.05, 23), rates, 10000, 0.01);
     std::printf("  286 Hz %s: attitude %.2e rad, velocity %.2e m/s; 1 kHz: %.2e rad, %.2e m/s\n",
                 rates ? "rates" : "increments", a.attitude, a.velocity, b.attitude, b.velocity);
     EXPECT_EQ(a.gaps + b.gaps, 0u);
-    EXPECT_LT(a.attitude, 1e-3);
-    EXPECT_LT(b.attitude, 1e-3);
-    // Increments: the first one covers 3.5 or 1 ms of motion, taken as 10 ms of it: its velocity is
-    // short by the specific force over the difference at most (10 m/s^2 x 9 ms); rates are exact.
-    EXPECT_LT(a.velocity, rates ? 0.02 : 0.1);
-    EXPECT_LT(b.velocity, rates ? 0.02 : 0.1);
+    EXPECT_LT(a.attitude, 1e-5);
+    EXPECT_LT(b.attitude, 1e-5);
+    EXPECT_LT(a.velocity, 5e-4);
+    EXPECT_LT(b.velocity, 5e-4);
   }
 }
 
@@ -233,9 +233,11 @@ TEST(ImuFromTimeTags, LostFramesAreStillFoundAndBridged) {
   std::vector<double> t = tags(250, 5, 0.1, 24);
   t.erase(t.begin() + 600, t.begin() + 603);  // three frames lost: a 16 ms interval
   const ImuRun r = run_imu(t, true, 4000, 0.004);
+  std::printf("  250 Hz, 3 frames lost: attitude %.2e rad, velocity %.2e m/s, %u gaps\n", r.attitude, r.velocity, r.gaps);
   EXPECT_EQ(r.gaps, 1u);
-  EXPECT_LT(r.attitude, 1e-3);
-  EXPECT_LT(r.velocity, 0.02);
+  // Holding the last rate and specific force over 12 ms of a smooth flight: first order over the gap.
+  EXPECT_LT(r.attitude, 1e-4);
+  EXPECT_LT(r.velocity, 5e-3);
 }
 
 // ---- GPS with its own accuracy --------------------------------------------------------------
