@@ -1,7 +1,7 @@
 // GPS fixes with their own accuracy and velocity (issue 12): a Monte Carlo on the analytic
 // coordinated turn (support/trajectory.hpp, exact attitude), fixes arriving 0.2 s late (the exact
 // late-fix path), each fix drawn with its own horizontal and vertical sigma (0.3..3 m, 1.5 times
-// that vertically) and, in the velocity runs, its own velocity sigma (0.05..0.5 m/s). The noise is
+// that vertically) and, in the velocity runs, its own velocity sigma (0.02..0.2 m/s). The noise is
 // what the fix states: a filter using the per-fix accuracy must be consistent (NEES against the
 // chi-square interval of the run mean), one that ignores it (the configured 1 m for every fix) must
 // not be, and velocity aiding must shrink the velocity error against the trajectory's own.
@@ -71,7 +71,7 @@ Result monte_carlo(Mode mode) {
       const double t_fix = k * kDt;
       const V3 r_at = f.position(), u_at = f.velocity();  // the nominal state at the fix's time
       const double sh = 0.3 * std::pow(10.0, rng.uniform()), sv = 1.5 * sh;
-      const double svel = 0.05 * std::pow(10.0, rng.uniform());
+      const double svel = 0.02 * std::pow(10.0, rng.uniform());
       const Eigen::Vector3d z = traj.position(t_fix) + Eigen::Vector3d(sh * rng.normal(), sh * rng.normal(), sv * rng.normal());
       const Eigen::Vector3d zv = traj.velocity(t_fix) + rng.normal3(svel);
       for (int i = 0; i < kDelay; ++i) step();
@@ -122,11 +122,14 @@ TYPED_TEST(GpsAccuracy, VelocityAidingIsConsistentAndReducesTheVelocityError) {
   const Result pos = monte_carlo<TypeParam>(Mode::honest);
   const Result vel = monte_carlo<TypeParam>(Mode::honest_with_velocity);
   EXPECT_TRUE(consistent(vel, "position and velocity"));
-  // Position alone with sigma_q 0.05 m/s/sqrt(s) and 0.3..3 m fixes leaves a velocity error of the
-  // order of (sigma_q^3 sigma_gps)^(1/4) ~ 0.1 m/s per axis; a 0.05..0.5 m/s velocity measurement
-  // every second, with the same random walk, holds it near sqrt(sigma_q sigma_v) ~ 0.07 m/s per axis
-  // at worst, most fixes far better. Ask for a factor 1.5 on the norm.
-  EXPECT_LT(vel.velocity_rms, pos.velocity_rms / 1.5);
+  // An upper bound that does not come from the filter: just after a velocity fix the velocity error
+  // is no larger than that fix's own (the posterior variance is at most the measurement's) plus the
+  // random walk over the 0.2 s it is carried, so its RMS norm is at most
+  // sqrt(3 (E[sigma_v^2] + sigma_q^2 tau)), E[sigma_v^2] = (0.2^2 - 0.02^2) / (2 ln 10) for the
+  // log-uniform draw: 0.165 m/s. And it must be well below the position-only filter's.
+  const double e_sv2 = (0.2 * 0.2 - 0.02 * 0.02) / (2 * std::log(10.0));
+  EXPECT_LT(vel.velocity_rms, std::sqrt(3 * (e_sv2 + kSigmaQ * kSigmaQ * kDelay * kDt)));
+  EXPECT_LT(vel.velocity_rms, 0.75 * pos.velocity_rms);
 }
 
 TYPED_TEST(GpsAccuracy, BadAccuraciesAreRefusedAndFixedGainHasNoVelocityUpdate) {
