@@ -132,6 +132,48 @@ TYPED_TEST(GpsAccuracy, VelocityAidingIsConsistentAndReducesTheVelocityError) {
   EXPECT_LT(vel.velocity_rms, 0.75 * pos.velocity_rms);
 }
 
+// The fix with velocity against the textbook joint update computed here in double with Eigen's
+// general inverse (H = I6, one 6x6 S): prior at the fix Pg = Phi^-1 (P - Q) Phi^-T, K = Pg S^-1,
+// the present state corrected by Phi K nu, P = Phi (I - K) Pg (I - K)^T Phi^T + Phi K R K^T Phi^T + Q.
+TYPED_TEST(GpsAccuracy, FixWithVelocityIsTheJointSixRowUpdate) {
+  using S = TypeParam;
+  Rng rng(77);
+  TranslationFilterConfig<S> cfg;
+  cfg.sigma_q = S(0.3);
+  TranslationFilter<S> f(cfg);
+  Eigen::Matrix<double, 6, 6> A;
+  for (int i = 0; i < 36; ++i) A(i / 6, i % 6) = rng.normal();
+  const Mat6d P0 = A * A.transpose() + Mat6d::Identity();  // correlated, well conditioned
+  const Eigen::Vector3d r0(1, 2, 3), u0(0.5, -0.2, 0.1);
+  ASSERT_EQ(f.initialise(cast3<S>(r0), cast3<S>(u0), P0.cast<S>()), Status::ok);
+  const double tau = 0.3, sh = 0.8, sv = 1.3, svel = 0.25, q = 0.3 * 0.3;
+  const Eigen::Vector3d r_at(0.9, 2.1, 3.2), u_at(0.4, -0.1, 0.0), z(1.5, 1.7, 2.6), zv(0.7, -0.4, 0.3);
+  const auto res = f.update_gps_fix_delayed(cast3<S>(z), cast3<S>(r_at), cast3<S>(zv), cast3<S>(u_at), S(tau), S(sh),
+                                            S(sv), S(svel));
+  ASSERT_EQ(res.status, Status::ok);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  Mat6d Phi = Mat6d::Identity(), Q;
+  Phi.topRightCorner<3, 3>() = I * tau;
+  Q << I * q * tau * tau * tau / 3, I * q * tau * tau / 2, I * q * tau * tau / 2, I * q * tau;
+  const Mat6d Phi_inv = Phi.inverse();
+  const Mat6d Pg = Phi_inv * (P0 - Q) * Phi_inv.transpose();
+  Vec6d diag;
+  diag << sh * sh, sh * sh, sv * sv, svel * svel, svel * svel, svel * svel;
+  const Mat6d R = diag.asDiagonal();
+  const Mat6d Sinv = (Pg + R).inverse();
+  const Mat6d K = Pg * Sinv;
+  Vec6d nu;
+  nu << z - r_at, zv - u_at;
+  const Vec6d dx = Phi * K * nu;
+  const Mat6d IK = Mat6d::Identity() - K;
+  const Mat6d P = Phi * (IK * Pg * IK.transpose() + K * R * K.transpose()) * Phi.transpose() + Q;
+  const double tol = is_float<S> ? 2e-4 : 1e-10;
+  EXPECT_NEAR(double(res.nis), nu.dot(Sinv * nu), tol * 10);
+  EXPECT_LT((f.position().template cast<double>() - (r0 + dx.head<3>())).norm(), tol);
+  EXPECT_LT((f.velocity().template cast<double>() - (u0 + dx.tail<3>())).norm(), tol);
+  EXPECT_LT((f.covariance().template cast<double>() - P).cwiseAbs().maxCoeff(), tol * 10);
+}
+
 TYPED_TEST(GpsAccuracy, BadAccuraciesAreRefusedAndFixedGainHasNoVelocityUpdate) {
   using S = TypeParam;
   using V3 = Vector3<S>;

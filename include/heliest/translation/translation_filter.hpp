@@ -110,7 +110,10 @@ class TranslationFilter {
   /// seconds ago, when the nominal state was position_at_fix, velocity_at_fix: one 6-row update
   /// (H = I6, R = diag(sigma^2, sigma^2, sigma_down^2, velocity_sigma^2 I3)) at the fix's time, exact
   /// as update_gps_delayed is (the prior at the fix recovered from the present one, updated, carried
-  /// forward). Gate: config.gate_gps_with_velocity (6 dof). Not in fixed-gain mode (there the gain
+  /// forward), computed as two conditioned 3-row blocks (translation_filter_gps.hpp). Gate on the
+  /// joint NIS: config.gate_gps_with_velocity (6 dof). The result's S holds the two blocks' own
+  /// innovation covariances (the velocity's conditioned on the position), its innovation the two
+  /// blocks' innovations. Not in fixed-gain mode (there the gain
   /// is the position-only steady state): Status::bad_noise, nothing changed; the Estimator then
   /// fuses the position alone and counts the velocity in counters().gps_velocity_ignored.
   UpdateResult<Scalar, 6> update_gps_fix_delayed(const Vec3& position_nav, const Vec3& position_at_fix,
@@ -165,15 +168,14 @@ class TranslationFilter {
     return (Pn + Pn.transpose()) / Scalar(2);
   }
 
-  /// The same for H = I6 (a position and velocity fix).
-  static Mat6 joseph6(const Mat6& P, const Mat6& K, const Mat6& R) {
-    const Mat6 IKH = Mat6::Identity() - K;
-    Mat6 Pn = IKH * P * IKH.transpose() + K * R * K.transpose();
-    return (Pn + Pn.transpose()) / Scalar(2);
-  }
-
   /// Phi(tau) and Q(tau) of one interval (eq. 5), for the late-fix updates.
   void transition(Scalar tau, Mat6& Phi, Mat6& Phi_inv, Mat6& Q) const;
+
+  /// One 3-row update of a fix valid tau ago, H selecting the position (Row0 = 0) or the velocity
+  /// (Row0 = 3) rows, through the exact late-fix path; gated against `gate` (<= 0: not gated).
+  /// Applies the correction and P unless gated or not finite; counts nothing (the callers do).
+  template <int Row0>
+  UpdateResult<Scalar, 3> delayed_rows(const Vec3& innovation, Scalar tau, const Mat3& R, Scalar gate);
 
   /// Feeds the estimated error dx back into the nominal state (feedback form) and takes P, unless
   /// anything came out non-finite, in which case nothing changes.

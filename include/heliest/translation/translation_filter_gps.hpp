@@ -9,11 +9,15 @@
 // given, provided no other update came in between (this filter has no other kind: each fix, with or
 // without velocity, is one update).
 //
-// A fix with velocity is fused as one 6-row update at its time (H = I6) rather than as a position
-// update followed by a velocity update: both come from one receiver solution with one time of
-// validity, so one update gives one innovation, one NIS (chi-square 6 dof) and one gate and health
-// decision per fix. With R block-diagonal the two are the same in exact arithmetic (sequential
-// processing of uncorrelated measurement blocks), so nothing is lost by the joint form.
+// A fix with velocity is one 6-row update at its time (H = I6): both come from one receiver solution
+// with one time of validity, so the fix gets one NIS (chi-square 6 dof), one gate and one health
+// decision. It is computed as the position rows, then the velocity rows conditioned on them, both
+// through the same 3-row late-fix code: with R block-diagonal that is the joint update in exact
+// arithmetic (sequential processing of uncorrelated blocks; and after the first block P is again
+// exactly Phi P_fix+ Phi^T + Q, so the second retrodicts the updated prior exactly), and the joint
+// NIS is the sum of the two (the chain rule of the Gaussian innovations). The gate is applied to
+// that sum; a gated or failed fix leaves the state as it was. The 3-row form keeps a 6x6 Cholesky
+// solver out of the firmware (2.1 KiB of Cortex-M4 code).
 
 #include "heliest/translation/translation_filter.hpp"
 
@@ -57,21 +61,40 @@ UpdateResult<Scalar, 3> TranslationFilter<Scalar>::update_gps_delayed(const Vec3
     ++counters_.gps.accepted;
     return r;
   }
+  r = delayed_rows<0>(r.innovation, tau, position_noise(sigma, sigma_down), config_.gate_gps);
+  if (r.status == Status::rejected_by_gate) ++counters_.gps.gated;
+  else if (r.status != Status::ok) ++counters_.gps.invalid;
+  else ++counters_.gps.accepted;
+  return r;
+}
+
+template <typename Scalar>
+template <int Row0>
+UpdateResult<Scalar, 3> TranslationFilter<Scalar>::delayed_rows(const Vec3& innovation, Scalar tau, const Mat3& R,
+                                                                 Scalar gate) {
+  UpdateResult<Scalar, 3> r;
+  r.innovation = innovation;
   Mat6 Phi, Phi_inv, Q;
   transition(tau, Phi, Phi_inv, Q);
   Mat6 Pg = Phi_inv * (P_ - Q) * Phi_inv.transpose();
   Pg = symmetric_part(Pg);
-  const Mat3 R = position_noise(sigma, sigma_down);
-  r.S = Pg.template topLeftCorner<3, 3>() + R;
+  r.S = symmetric_part(Mat3(Pg.template block<3, 3>(Row0, Row0) + R));
   const Eigen::LLT<Mat3> llt(r.S);
-  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
+  if (llt.info() != Eigen::Success) return r.status = Status::singular_innovation, r;
   r.nis = r.innovation.dot(llt.solve(r.innovation));
-  if (gated(r)) return r;
+  if (gate > Scalar(0) && !(r.nis <= gate)) return r.status = Status::rejected_by_gate, r;
   // K = Pg H^T S^-1 = (S^-1 H Pg)^T, column by column (solve_columns: no blocked solver).
-  const Eigen::Matrix<Scalar, 6, 3> K = solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template topRows<3>())).transpose();
-  Mat6 P = Phi * joseph(Pg, K, R) * Phi.transpose() + Q;
+  const Eigen::Matrix<Scalar, 6, 3> K =
+      solve_columns(llt, Eigen::Matrix<Scalar, 3, 6>(Pg.template middleRows<3>(Row0))).transpose();
+  Mat6 IKH = Mat6::Identity();  // Joseph form, H = the rows Row0..Row0+2
+  IKH.template middleCols<3>(Row0) -= K;
+  Mat6 P = Phi * (IKH * Pg * IKH.transpose() + K * R * K.transpose()) * Phi.transpose() + Q;
   P = symmetric_part(P);
-  return commit(r, Phi * (K * r.innovation), P);
+  const Vector6<Scalar> dx = Phi * (K * r.innovation);
+  const Vec3 r_new = motion_.r + dx.template head<3>(), u_new = motion_.u + dx.template tail<3>();
+  if (!is_finite(P) || !is_finite(r_new) || !is_finite(u_new)) return r.status = Status::non_finite_input, r;
+  motion_.r = r_new, motion_.u = u_new, P_ = P;
+  return r;
 }
 
 template <typename Scalar>
@@ -86,24 +109,26 @@ UpdateResult<Scalar, 6> TranslationFilter<Scalar>::update_gps_fix_delayed(
     return invalid(r, Status::non_finite_input);
   if (!(tau >= Scalar(0))) return invalid(r, Status::bad_dt);
   if (config_.fixed_gain || !(velocity_sigma > Scalar(0))) return invalid(r, Status::bad_noise);
-  r.innovation << position_nav - position_at_fix, velocity_nav - velocity_at_fix;
-  Mat6 Phi, Phi_inv, Q;
-  transition(tau, Phi, Phi_inv, Q);
-  Mat6 Pg = Phi_inv * (P_ - Q) * Phi_inv.transpose();
-  Pg = symmetric_part(Pg);
-  Mat6 R = Mat6::Zero();
-  R.template topLeftCorner<3, 3>() = position_noise(sigma, sigma_down);
-  R.template bottomRightCorner<3, 3>().diagonal().setConstant(velocity_sigma * velocity_sigma);
-  r.S = symmetric_part(Mat6(Pg + R));
-  const Eigen::LLT<Mat6> llt(r.S);
-  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation);
-  r.nis = r.innovation.dot(llt.solve(r.innovation));
-  if (gated(r)) return r;
-  // K = Pg S^-1 = (S^-1 Pg)^T (Pg, S symmetric), column by column.
-  const Mat6 K = solve_columns(llt, Pg).transpose();
-  Mat6 P = Phi * joseph6(Pg, K, R) * Phi.transpose() + Q;
-  P = symmetric_part(P);
-  return commit(r, Phi * (K * r.innovation), P);
+  // Position rows, then the velocity rows conditioned on them (see the top of this file).
+  const Vec3 r0 = motion_.r, u0 = motion_.u;
+  const Mat6 P0 = P_;
+  const auto restore = [&] { motion_.r = r0, motion_.u = u0, P_ = P0; };
+  const UpdateResult<Scalar, 3> a = delayed_rows<0>(position_nav - position_at_fix, tau,
+                                                    position_noise(sigma, sigma_down), Scalar(0));
+  UpdateResult<Scalar, 3> b;
+  // The position rows moved the velocity at the fix by what they moved the present one (Phi keeps it).
+  if (a.status == Status::ok)
+    b = delayed_rows<3>(velocity_nav - (velocity_at_fix + (motion_.u - u0)), tau,
+                        Mat3::Identity() * (velocity_sigma * velocity_sigma), Scalar(0));
+  r.innovation << a.innovation, b.innovation;
+  r.S.template topLeftCorner<3, 3>() = a.S;      // the sequential blocks' covariances (the
+  r.S.template bottomRightCorner<3, 3>() = b.S;  // velocity's conditioned on the position)
+  r.nis = a.nis + b.nis;
+  if (a.status != Status::ok || b.status != Status::ok)
+    return restore(), invalid(r, a.status != Status::ok ? a.status : b.status);
+  if (gated(r)) return restore(), r;
+  ++counters_.gps.accepted;
+  return r;
 }
 
 }  // namespace heliest
