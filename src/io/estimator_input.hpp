@@ -37,7 +37,7 @@ enum class InputKind {
 struct InputCounts {
   std::uint64_t imu = 0, inclinometer = 0, compass = 0, gps = 0;  // samples pushed
   std::uint64_t accelerometer = 0, magnetometer = 0;              // raw samples converted
-  std::uint64_t raw_not_pushed = 0;  // of those, not pushed: the Estimator does not take them yet
+  std::uint64_t raw_not_pushed = 0;  // of those, not pushed: an estimator type that does not take them
   std::uint64_t gps_with_accuracy = 0, gps_with_velocity = 0;  // fixes pushed with 4005 / 4006
   std::uint64_t gps_extras_unmatched = 0;  // 4005 / 4006 whose time tag matched no following fix
   std::uint64_t invalid_accuracy = 0;      // 4005 / 4006 rejected (negative, or a velocity accuracy <= 0)

@@ -15,25 +15,18 @@
 #include "heliest/can/messages.hpp"
 #include "heliest/common/time.hpp"
 #include "heliest/estimator/samples.hpp"
-#if defined(HELIEST_ESTIMATOR_TAKES_RAW_SAMPLES)
 #include "heliest/estimator/estimator.hpp"
-#endif
 #include "settings/sensor_frames.hpp"
 
 namespace heliest::io {
 
-// The seam for the Estimator's raw inputs: Estimator::push(AccelerometerSample) and
-// push(MagnetometerSample) come with the library side of issue 12. Until then the boundary converts
-// the samples (and counts them as not pushed) but does not push them. Once the Estimator takes them,
-// define HELIEST_ESTIMATOR_TAKES_RAW_SAMPLES (or replace the #if by the specialisation alone). A
-// template so that the push of a type without it is never instantiated; a test double specialises
-// it for itself.
+// Whether an estimator type takes the raw vectors (Estimator::push(AccelerometerSample) and
+// push(MagnetometerSample)): the library's Estimator does; a test double that does not leaves it
+// false, and the boundary then converts and counts such samples without pushing them.
 template <class Est>
 inline constexpr bool kEstimatorTakesRawSamples = false;
-#if defined(HELIEST_ESTIMATOR_TAKES_RAW_SAMPLES)
 template <class Scalar, std::size_t ImuCapacity, std::size_t AidingCapacity, std::size_t HistoryLength>
 inline constexpr bool kEstimatorTakesRawSamples<Estimator<Scalar, ImuCapacity, AidingCapacity, HistoryLength>> = true;
-#endif
 
 // A magnetometer field below this (gauss) after calibration is no field: the Earth's is 0.25-0.65
 // gauss, so a reading this small is a dead or unconnected sensor, or a calibration that cancels it.

@@ -134,8 +134,6 @@ void check_frames(Context& c) {
     else if (!(f.soft_iron.determinant() > 0))
       c.add(*a, "determinant " + format_real(f.soft_iron.determinant()) + " is not > 0 (singular or a reflection)");
   }
-  if (const Assigned* a = c.find("magnetometer", "declination"); a && !(std::abs(f.declination) <= pi))
-    c.add(*a, c.value(*a) + " is out of range (-pi .. pi rad)");
 }
 
 // What the library's checks do not relate: the two GPS periods, and the sanity limits against the

@@ -155,8 +155,6 @@ std::vector<Key> make_keys() {
   k.push_back({"magnetometer", "soft_iron", Part::frames, MAT3(frames.soft_iron), "1",
                "finite, determinant > 0; rows of 3 numbers",
                "soft-iron correction matrix S: corrected = S (reading - hard_iron)"});
-  k.push_back({"magnetometer", "declination", Part::frames, REAL(frames.declination), "rad", "-pi .. pi",
-               "magnetic declination, east positive (true heading = magnetic heading + declination)", d, "deg"});
   return k;
 }
 

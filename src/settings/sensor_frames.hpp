@@ -22,8 +22,6 @@ struct SensorFrames {
   /// Soft-iron correction matrix (applied after the offset); an ellipsoid fit gives it symmetric
   /// positive definite.
   Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();
-  /// Magnetic declination, rad: true north = magnetic north + declination (east positive).
-  double declination = 0.0;
 };
 
 }  // namespace heliest::io

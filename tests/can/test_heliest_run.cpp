@@ -186,11 +186,11 @@ TEST_F(HeliestRun, TheSettingsMagnetometerCalibrationIsApplied) {
   { std::ofstream(cfg) << "[magnetometer]\nhard_iron = [0.21, -0.02, 0.43]\n"; }
   Result r = run(kRun + " --csv " + csv + " --out /dev/null");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("magnetometer 10 (not pushed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("magnetometer 10, magnetometer below"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("below 0.001 gauss 0;"), std::string::npos) << r.err;
   r = run(kRun + " --csv " + csv + " --config " + cfg + " --out /dev/null");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("magnetometer 0 (not pushed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("magnetometer 0, magnetometer below"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("below 0.001 gauss 10;"), std::string::npos) << r.err;
 }
 

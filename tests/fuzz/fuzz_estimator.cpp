@@ -22,7 +22,7 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) {
 
 void check_counts(const heliest::SensorStatus& s, const char* name) {
   const std::uint64_t outcomes = std::uint64_t{s.dropped} + s.fused + s.gated + s.invalid + s.stale +
-                                 s.out_of_order + s.unused + s.saturated + s.isolated + s.stuck;
+                                 s.out_of_order + s.unused + s.saturated + s.isolated + s.stuck + s.averaged;
   HELIEST_FUZZ_CHECK(outcomes <= s.received, "%s: %llu outcomes for %u samples", name,
                      static_cast<unsigned long long>(outcomes), s.received);
 }

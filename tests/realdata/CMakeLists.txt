@@ -32,3 +32,9 @@ endif()
 heliest_add_python_test(realdata_ulog_import test_ulog_import.py)
 heliest_add_python_test(realdata_real_logs test_real_logs.py)
 heliest_add_python_test(realdata_compare test_compare.py)
+# heliest itself on the two shortest logs, against bounds from the physics (test_agreement.py).
+if(TARGET heliest-run)
+  heliest_add_python_test(realdata_agreement test_agreement.py)
+  set_tests_properties(realdata_agreement PROPERTIES ENVIRONMENT
+    "HELIEST_SOURCE_DIR=${PROJECT_SOURCE_DIR};HELIEST_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR};HELIEST_RUN=$<TARGET_FILE:heliest-run>")
+endif()

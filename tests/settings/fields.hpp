@@ -84,7 +84,6 @@ inline const std::vector<Field>& fields() {
       F("magnetometer", "rotation", mat3, frames.magnetometer_rotation),
       F("magnetometer", "hard_iron", vec3, frames.hard_iron),
       F("magnetometer", "soft_iron", mat3, frames.soft_iron),
-      F("magnetometer", "declination", real, frames.declination),
   };
   return f;
 }

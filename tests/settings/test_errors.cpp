@@ -66,8 +66,8 @@ const Bad kBad[] = {
      "[magnetometer] rotation", "determinant -1.0"},
     {"soft iron singular", "[magnetometer]\nsoft_iron = [[1, 0, 0], [0, 1, 0], [0, 0, 0]]\n", 2,
      "[magnetometer] soft_iron", "determinant 0.0 is not > 0"},
-    {"declination out of range", "[magnetometer]\ndeclination = 4.0\n", 2, "[magnetometer] declination",
-     "out of range (-pi .. pi rad)"},
+    {"declination out of range", "[estimator]\nmagnetic_declination = 4.0\n", 2, "[estimator] magnetic_declination",
+     "out of range"},
 };
 
 TEST(SettingsErrors, EachKindNamesFileLineAndKey) {
@@ -99,7 +99,7 @@ TEST(SettingsErrors, SeveralAtOnceInFileOrder) {
       "[estimator]\n"
       "imu_period_us = 0.01\n"      // 5: wrong type
       "[magnetometer]\n"
-      "declination = 9.0\n";        // 7: out of range
+      "soft_iron = [[1, 0, 0], [0, 1, 0], [0, 0, 0]]\n";  // 7: singular
   const hs::ReadResult r = hs::read_text(text, "several.toml");
   ASSERT_EQ(r.errors.size(), 4u);
   const std::int64_t lines[] = {2, 3, 5, 7};

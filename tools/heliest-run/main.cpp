@@ -65,7 +65,7 @@ const char* health_name(SensorHealth h) {
 void print_sensor(std::ostream& out, const char* name, const SensorStatus& s) {
   out << "heliest-run: " << name << ": " << health_name(s.health()) << "; received " << s.received << ", fused "
       << s.fused << ", gated " << s.gated << ", invalid " << s.invalid << ", saturated " << s.saturated
-      << ", stale " << s.stale << ", out of order " << s.out_of_order << ", unused " << s.unused << ", isolated "
+      << ", stale " << s.stale << ", averaged " << s.averaged << ", out of order " << s.out_of_order << ", unused " << s.unused << ", isolated "
       << s.isolated << ", stuck " << s.stuck << ", dropped " << s.dropped << "; failures " << s.failures
       << ", recoveries " << s.recoveries << "\n";
 }
@@ -238,8 +238,7 @@ int main(int argc, char** argv) {
   if (in.accelerometer + in.magnetometer + in.gps_with_accuracy + in.gps_with_velocity + in.gps_extras_unmatched +
       in.invalid_accuracy + in.no_magnetic_field)
     std::cerr << "heliest-run: raw inputs: accelerometer " << in.accelerometer << ", magnetometer " << in.magnetometer
-              << " (not pushed, the Estimator does not take them yet: " << in.raw_not_pushed << "), magnetometer "
-              << "below " << io::kMinMagneticField << " gauss " << in.no_magnetic_field << "; GPS fixes with accuracy "
+              << ", magnetometer below " << io::kMinMagneticField << " gauss " << in.no_magnetic_field << "; GPS fixes with accuracy "
               << in.gps_with_accuracy << ", with velocity " << in.gps_with_velocity
               << ", accuracy/velocity without their fix " << in.gps_extras_unmatched << ", invalid accuracy "
               << in.invalid_accuracy << "\n";

@@ -193,10 +193,13 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
     res["reference_source"] = meta["source"] or "?"
     decl, decl_from = declination_deg(log_path)
     res["declination"] = (decl, decl_from)
-    overrides = {"magnetometer": {"declination": math.radians(decl)}}
+    # The logs give the IMU (gyro and accelerometer together, PX4's sensor_combined), no separate
+    # accelerometer stream: the tilt comes from the IMU's own specific force.
+    overrides = {"estimator": {"magnetic_declination": math.radians(decl), "tilt_from_imu": True}}
     settings = stem + ".settings.toml"
     write_toml(settings, settings_for(preset, overrides),
-               [f"{os.path.basename(preset)} with the magnetic declination of this log ({decl_from})"])
+               [f"{os.path.basename(preset)} with the magnetic declination of this log ({decl_from}) and the tilt "
+                "from the IMU's specific force"])
     res["settings"] = settings
     cmd = [heliest_run, "--csv", stem + ".csv", "--config", settings, "--out", stem + ".estimate.csv"]
     origin = meta["origin"]

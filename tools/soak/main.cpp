@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 4; ++i) {
     const heliest::SensorStatus& s = *st[i];
     const std::uint64_t outcomes = std::uint64_t{s.dropped} + s.fused + s.gated + s.invalid + s.stale +
-                                   s.out_of_order + s.unused + s.saturated + s.isolated + s.stuck;
+                                   s.out_of_order + s.unused + s.saturated + s.isolated + s.stuck + s.averaged;
     // received counts what step() took from the rings: the last few pushed may still be queued.
     if (s.received > pushed[i] || pushed[i] - s.received > 16 || outcomes > s.received || s.received - outcomes > 16)
       failures.push_back(std::string(names[i]) + ": pushed " + std::to_string(pushed[i]) + ", received " +
