@@ -68,5 +68,25 @@ class Matching(unittest.TestCase):
         self.assertEqual(s["max"], 4.0)
 
 
+class Agreement(unittest.TestCase):
+    def test_counts_only_what_the_estimator_has(self):
+        """Rows before the attitude is aligned (mode 0) and before navigation (mode < 2) carry no
+        attitude or position: a correct estimate behind them must agree exactly."""
+        from heliest_tools.real_data import agreement
+
+        t = np.arange(6) * 0.01
+        ref = {"time_us": (t * 1e6).astype(np.int64), "roll_rad": np.full(6, 0.1), "pitch_rad": np.full(6, -0.2),
+               "yaw_rad": np.full(6, 1.0), "north_m": np.arange(6.0), "east_m": np.zeros(6), "down_m": np.zeros(6)}
+        est = {"time[s]": t, "mode": np.array([0, 0, 1, 1, 2, 2]),
+               "phi[rad]": np.array([0, 0, 0.1, 0.1, 0.1, 0.1]), "theta[rad]": np.array([0, 0, -0.2, -0.2, -0.2, -0.2]),
+               "psi[rad]": np.array([0, 0, 1.0, 1.0, 1.0, 1.0]), "north[m]": np.array([0, 0, 0, 0, 4.0, 5.0]),
+               "east[m]": np.zeros(6), "down[m]": np.zeros(6)}
+        a = agreement(est, ref)
+        self.assertEqual(a["attitude_samples"], 4)
+        self.assertAlmostEqual(a["attitude_deg"]["max"], 0.0, delta=1e-9)
+        self.assertEqual(a["horizontal_m"]["n"], 2)
+        self.assertAlmostEqual(a["horizontal_m"]["max"], 0.0, delta=1e-12)
+
+
 if __name__ == "__main__":
     sys.exit(0 if unittest.main(exit=False).result.wasSuccessful() else 1)

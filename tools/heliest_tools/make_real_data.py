@@ -180,7 +180,7 @@ def write_report(path, results, commit, preset):
         w("")
         w("```")
         for line in r["run_stderr"].strip().splitlines():
-            w(line)
+            w(line.replace(r["work_dir"] + os.sep, ""))  # the scratch folder is no part of the result
         w("```")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")

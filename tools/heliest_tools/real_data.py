@@ -15,6 +15,9 @@ from heliest_tools import compare
 from heliest_tools.sensor_csv import read_reference_csv
 
 ESTIMATE_TIME = "time[s]"
+# The estimate CSV's mode column (EstimatorMode): 0 waiting for attitude, 1 waiting for position,
+# 2 navigating.
+MODE_WAITING_FOR_ATTITUDE, MODE_WAITING_FOR_POSITION, MODE_NAVIGATING = 0, 1, 2
 
 
 def declination_deg(log_path, gps_csv_rows=None):
@@ -112,9 +115,8 @@ def read_estimate(path):
             try:
                 vals.append(float(r[i]))
             except (ValueError, IndexError):
-                vals.append(float("nan"))  # the mode column is a word
+                vals.append(float("nan"))  # an absent value
         cols[name] = np.array(vals)
-    cols["mode"] = np.array([r[1] if len(r) > 1 else "" for r in rows])
     return cols
 
 
@@ -147,7 +149,7 @@ def agreement(est, ref, max_gap_s=0.02):
     t_est = est[ESTIMATE_TIME]
     t_ref = np.asarray(ref["time_us"], dtype=float) * 1e-6
     j = compare.match_times(t_est, t_ref, max_gap_s)
-    have_att = (j >= 0) & np.array([m != "waiting_for_attitude" for m in est["mode"]])
+    have_att = (j >= 0) & (est["mode"] != MODE_WAITING_FOR_ATTITUDE)
     jj = j[have_att]
     r_est = compare.rotation_zyx(est["phi[rad]"][have_att], est["theta[rad]"][have_att], est["psi[rad]"][have_att])
     r_ref = compare.rotation_zyx(ref["roll_rad"][jj], ref["pitch_rad"][jj], ref["yaw_rad"][jj])
@@ -163,7 +165,7 @@ def agreement(est, ref, max_gap_s=0.02):
                    "ref": np.degrees(np.stack([ref["roll_rad"][jj], ref["pitch_rad"][jj], ref["yaw_rad"][jj]],
                                               axis=1))},
     }
-    nav = (j >= 0) & np.array([m == "navigating" for m in est["mode"]])
+    nav = (j >= 0) & (est["mode"] == MODE_NAVIGATING)
     pos_ref = np.stack([ref["north_m"], ref["east_m"], ref["down_m"]], axis=1)
     jn = j[nav]
     ok = np.all(np.isfinite(pos_ref[jn]), axis=1) if len(jn) else np.zeros(0, dtype=bool)
@@ -182,7 +184,7 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
     name = os.path.splitext(os.path.basename(log_path))[0]
     stem = os.path.join(work, name)
     tools_dir = tools_dir or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    res = {"log": os.path.basename(log_path)}
+    res = {"log": os.path.basename(log_path), "work_dir": work}
     imp = subprocess.run([python, os.path.join(tools_dir, "ulog-import"), log_path, stem,
                           "--summary", stem + ".summary.txt"], capture_output=True, text=True)
     res["import_stderr"] = imp.stderr
@@ -229,5 +231,5 @@ def reference_as_estimate(ref):
     est = {ESTIMATE_TIME: t, "phi[rad]": ref["roll_rad"], "theta[rad]": ref["pitch_rad"], "psi[rad]": ref["yaw_rad"],
            "north[m]": ref["north_m"], "east[m]": ref["east_m"], "down[m]": ref["down_m"]}
     pos = np.isfinite(np.asarray(ref["north_m"], dtype=float))
-    est["mode"] = np.where(pos, "navigating", "waiting_for_position")
+    est["mode"] = np.where(pos, MODE_NAVIGATING, MODE_WAITING_FOR_POSITION)
     return est
