@@ -9,6 +9,7 @@ import datetime
 import math
 import os
 import platform
+import re
 import subprocess
 import sys
 import tempfile
@@ -20,6 +21,9 @@ from heliest_tools.real_data import run_log
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The goals of issue 12, stated for the calm logs and the SITL log with the MEMS preset.
 GOAL_ATTITUDE_RMS_DEG = 0.5
+# The logs the goals are stated for: the calm real ones and the SITL ones (the README of the folder).
+CALM_AND_SITL = ("sample.ulg", "sample_log_small.ulg", "sample_logging_tagged_and_default_params.ulg",
+                 "sample_px4_events.ulg")
 
 
 def fmt(x, digits=2):
@@ -57,6 +61,49 @@ def plot(res, png):
     fig.tight_layout()
     fig.savefig(png, dpi=90)
     plt.close(fig)
+
+
+def findings(r):
+    """Facts about a log's run, each from a measured number and a stated rule (nothing hand-written
+    per log)."""
+    out = []
+    if "error" in r:
+        return [f"not run: {r['error']}"]
+    a = r["vs_reference"]
+    f = r.get("field")
+    wmm = re.search(r"dip ([-0-9.]+) deg, ([0-9.]+) G", r["declination"][1])
+    if f and wmm:
+        dip, strength = float(wmm.group(1)), float(wmm.group(2))
+        if abs(f["dip_deg"] - dip) > 10 or abs(f["strength_g"] / strength - 1) > 0.3:
+            out.append(f"the magnetometer reads a dip of {f['dip_deg']:.1f} deg and {f['strength_g']:.3f} G where the "
+                       f"World Magnetic Model has {dip:.1f} deg and {strength:.3f} G: a disturbed or mis-calibrated "
+                       f"field; heliest's heading follows it and is {a['heading_deg']['rms']:.1f} deg RMS from "
+                       f"{r['reference_source']}'s")
+    elif f and f["dip_spread_deg"] > 20:
+        out.append(f"the field's dip through the reference attitude spreads over {f['dip_spread_deg']:.0f} deg "
+                   f"(strength {f['strength_g']:.2f} G): the field is disturbed (no GPS fix to compare with the "
+                   f"World Magnetic Model); heliest's heading is {a['heading_deg']['rms']:.1f} deg RMS from "
+                   f"{r['reference_source']}'s")
+    m = re.search(r"IMU interval from its time tags (\d+) us", r.get("run_stderr", ""))
+    imu = r.get("counts", {}).get("imu")
+    if m and int(m.group(1)) > 50000:
+        out.append(f"the log holds the IMU only every {int(m.group(1)) / 1000:.0f} ms (decimated logging): too "
+                   "coarse to integrate faithfully (the attitude and velocity between samples are guessed), so no "
+                   "estimate from it, heliest's included, can be judged")
+    elif imu and imu["received"] > 0 and imu["fused"] < 0.95 * imu["received"]:
+        out.append(f"only {imu['fused']} of {imu['received']} IMU samples used")
+    if not out:
+        pos = a.get("horizontal_m", {}).get("rms")
+        out.append(f"attitude {a['attitude_deg']['rms']:.2f} deg RMS from {r['reference_source']}'s (tilt "
+                   f"{a['tilt_deg']['rms']:.2f}, heading {a['heading_deg']['rms']:.2f})"
+                   + (f", horizontal position {pos:.2f} m RMS" if pos is not None else ""))
+    return out
+
+
+def field_cell(f):
+    if not f:
+        return "-"
+    return f"{f['strength_g']:.3f} G, {f['dip_deg']:.1f} deg ({f['dip_spread_deg']:.1f})"
 
 
 def counts_cell(c, sensor):
@@ -153,17 +200,52 @@ def write_report(path, results, commit, preset):
                   f"{fmt(a['tilt_deg']['rms'])} | {fmt(a['heading_deg']['rms'])} | "
                   f"{fmt(a.get('horizontal_m', {}).get('rms'))} | {fmt(a.get('vertical_m', {}).get('rms'))} |")
     w("")
+    w("Issue 12's goals on the calm logs and the SITL logs, with the MEMS preset: attitude within "
+      f"{GOAL_ATTITUDE_RMS_DEG} deg RMS of PX4's estimate (of ground truth in a SITL log that has it), "
+      "position within the receiver's stated accuracy (its median eph), no reset, no failed sensor:")
+    w("")
+    w("| log | against | attitude RMS [deg] | horizontal RMS [m] / median eph [m] | resets | failed sensors | met |")
+    w("|---|---|---|---|---|---|---|")
+    for r in results:
+        if r["log"] not in CALM_AND_SITL or "error" in r:
+            continue
+        key, against = ("vs_groundtruth", "ground truth") if "vs_groundtruth" in r else ("vs_reference",
+                                                                                         r["reference_source"])
+        a = r[key]
+        c = r.get("counts", {})
+        resets = sum(c.get(k) or 0 for k in ("attitude_resets", "translation_resets", "reinitialisations"))
+        failed = [s for s in ("inclinometers", "compass", "gps") if (c.get(s) or {}).get("failures")]
+        pos = a.get("horizontal_m", {}).get("rms")
+        eph = r.get("median_eph")
+        ok_att = a["attitude_deg"]["rms"] <= GOAL_ATTITUDE_RMS_DEG
+        ok_pos = pos is None or eph is None or pos <= eph
+        met = ok_att and ok_pos and resets == 0 and not failed
+        w(f"| `{r['log']}` | {against} | {fmt(a['attitude_deg']['rms'])} | {fmt(pos)} / {fmt(eph)} | {resets} | "
+          f"{', '.join(failed) or 'none'} | {'yes' if met else 'no'} |")
+    w("")
+    w("## What the logs say")
+    w("")
+    for r in results:
+        for note in findings(r):
+            w(f"- `{r['log']}`: {note}")
+    w("")
     w("## Sensors and health")
     w("")
-    w("| log | IMU | tilt (accelerometer) | heading (magnetometer) | GPS | declination |")
-    w("|---|---|---|---|---|---|")
+    w("The magnetometer's field seen through the reference's attitude (median strength and dip, and "
+      "the dip's 5-95 % spread) against the World Magnetic Model's at the log's place, where it has a GPS "
+      "fix: a field far from the model's is disturbed or mis-calibrated, and no heading from it can agree "
+      "with an estimator that learns the field (EKF2 has field and bias states, heliest none).")
+    w("")
+    w("| log | IMU | tilt (accelerometer) | heading (magnetometer) | GPS | declination | field: strength, dip "
+      "(spread) |")
+    w("|---|---|---|---|---|---|---|")
     for r in results:
         if "error" in r:
             continue
         c = r.get("counts", {})
         d, src = r["declination"]
         w(f"| `{r['log']}` | {counts_cell(c, 'imu')} | {counts_cell(c, 'inclinometers')} | "
-          f"{counts_cell(c, 'compass')} | {counts_cell(c, 'gps')} | {d:.2f} deg: {src} |")
+          f"{counts_cell(c, 'compass')} | {counts_cell(c, 'gps')} | {d:.2f} deg: {src} | {field_cell(r.get('field'))} |")
     w("")
     w("## Per log")
     for r in results:

@@ -12,7 +12,7 @@ import tomllib
 import numpy as np
 
 from heliest_tools import compare
-from heliest_tools.sensor_csv import read_reference_csv
+from heliest_tools.sensor_csv import read_reference_csv, read_sensor_csv
 
 ESTIMATE_TIME = "time[s]"
 # The estimate CSV's mode column (EstimatorMode): 0 waiting for attitude, 1 waiting for position,
@@ -56,6 +56,26 @@ def declination_deg(log_path, gps_csv_rows=None):
         if name in p:
             return float(p[name]), f"the log's {name} parameter (no GPS fix to look the field up at)"
     return 0.0, "none in the log (no GPS, no declination parameter): 0"
+
+
+def field_check(stem, ref):
+    """The magnetometer's field seen through the reference's attitude: its strength (gauss) and dip
+    (deg, down positive), medians over the log. Against the World Magnetic Model's at the place, a
+    disturbed or mis-calibrated magnetometer shows (the heading is only as good as this)."""
+    m = read_sensor_csv(stem + ".csv").get("magnetometer")
+    if not m or len(m["time_us"]) == 0:
+        return None
+    t = np.asarray(m["time_us"], dtype=float) * 1e-6
+    j = compare.match_times(t, np.asarray(ref["time_us"], dtype=float) * 1e-6, 0.02)
+    ok = j >= 0
+    if not ok.any():
+        return None
+    r = compare.rotation_zyx(ref["roll_rad"][j[ok]], ref["pitch_rad"][j[ok]], ref["yaw_rad"][j[ok]])
+    b = np.stack([m["mag_x_gauss"], m["mag_y_gauss"], m["mag_z_gauss"]], axis=1)[ok]
+    ned = np.einsum("nij,nj->ni", r, b)
+    dip = np.degrees(np.arctan2(ned[:, 2], np.hypot(ned[:, 0], ned[:, 1])))
+    return {"strength_g": float(np.median(np.linalg.norm(b, axis=1))), "dip_deg": float(np.median(dip)),
+            "dip_spread_deg": float(np.percentile(dip, 95) - np.percentile(dip, 5))}
 
 
 def toml_value(v):
@@ -195,6 +215,11 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
     res["reference_source"] = meta["source"] or "?"
     decl, decl_from = declination_deg(log_path)
     res["declination"] = (decl, decl_from)
+    res["field"] = field_check(stem, ref)
+    gps = read_sensor_csv(stem + ".csv").get("gps")
+    if gps and len(gps["time_us"]):
+        eph = np.asarray(gps["h_acc_m"], dtype=float)
+        res["median_eph"] = float(np.nanmedian(eph)) if np.isfinite(eph).any() else None
     # The logs give the IMU (gyro and accelerometer together, PX4's sensor_combined), no separate
     # accelerometer stream: the tilt comes from the IMU's own specific force.
     overrides = {"estimator": {"magnetic_declination": math.radians(decl), "tilt_from_imu": True}}
