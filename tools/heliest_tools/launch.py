@@ -28,3 +28,12 @@ def run(module, needs):
               file=sys.stderr)
         sys.exit(1)
     sys.exit(importlib.import_module(module).main())
+
+
+def writing_outputs(prog, fn, argv):
+    """fn(argv), with an output file that cannot be written reported (exit status 1), not a traceback."""
+    try:
+        return fn(argv)
+    except OSError as e:
+        print(f"{prog}: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
+        return 1

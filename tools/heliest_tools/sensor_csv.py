@@ -114,20 +114,25 @@ def _number(text, path, line, col, integer=False):
     return v
 
 
+def _open_versioned(path, magic, what):
+    """The file opened past its version line; FormatError when it cannot be opened or is not one."""
+    try:
+        f = open(path, newline="")
+    except OSError as e:
+        raise FormatError(f"{path}: cannot open: {e.strerror}") from None
+    first = f.readline().rstrip("\r\n")
+    if first != magic:
+        f.close()
+        raise FormatError(f"{path}:1: not a heliest {what} (first line '{first[:60]}', expected '{magic}')")
+    return f
+
+
 def read_sensor_csv(path, kinds=None):
     """{kind: {"time_us": int64 array, column: float array}} for the kinds asked (all if None).
     Raises FormatError naming the file, line and column of the first bad field."""
     wanted = set(KIND_COLUMNS) if kinds is None else set(kinds)
     out = {k: {"time_us": [], **{c: [] for c in KIND_COLUMNS[k]}} for k in wanted}
-    try:
-        f = open(path, newline="")
-    except OSError as e:
-        raise FormatError(f"{path}: cannot open: {e.strerror}") from None
-    with f:
-        first = f.readline().rstrip("\r\n")
-        if first != SENSOR_MAGIC:
-            raise FormatError(f"{path}:1: not a heliest sensor CSV version 2 (first line '{first[:60]}', "
-                              f"expected '{SENSOR_MAGIC}')")
+    with _open_versioned(path, SENSOR_MAGIC, "sensor CSV version 2") as f:
         lineno = 1
         header = None
         reader = csv.reader(f)
@@ -183,14 +188,7 @@ def read_reference_csv(path):
     empty fields are NaN. Raises FormatError naming the file, line and column."""
     meta = {"source": None, "origin": None}
     cols = {c: [] for c in REFERENCE_COLUMNS}
-    try:
-        f = open(path, newline="")
-    except OSError as e:
-        raise FormatError(f"{path}: cannot open: {e.strerror}") from None
-    with f:
-        first = f.readline().rstrip("\r\n")
-        if first != REFERENCE_MAGIC:
-            raise FormatError(f"{path}:1: not a heliest reference CSV version 1 (expected '{REFERENCE_MAGIC}')")
+    with _open_versioned(path, REFERENCE_MAGIC, "reference CSV version 1") as f:
         header = None
         for lineno, line in enumerate(f, start=2):
             line = line.rstrip("\r\n")

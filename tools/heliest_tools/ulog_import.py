@@ -8,6 +8,7 @@ import sys
 import numpy as np
 
 from . import frames
+from .launch import writing_outputs
 from .holes import format_summary, report_holes, topic_summary
 from .sensor_csv import write_reference_csv, write_sensor_csv
 
@@ -359,11 +360,7 @@ def _main(argv=None):
 
 
 def main(argv=None):
-    try:
-        return _main(argv)
-    except OSError as e:  # an output file that cannot be written
-        print(f"{PROG}: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
-        return 1
+    return writing_outputs(PROG, _main, argv)
 
 
 if __name__ == "__main__":
