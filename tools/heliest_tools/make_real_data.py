@@ -63,6 +63,13 @@ def plot(res, png):
     plt.close(fig)
 
 
+def triple(st):
+    """RMS / p95 / max of a stats() dict, or '-'."""
+    if not st or not st.get("n"):
+        return "-"
+    return f"{fmt(st['rms'])} / {fmt(st['p95'])} / {fmt(st['max'])}"
+
+
 def findings(r):
     """Facts about a log's run, each from a measured number and a stated rule (nothing hand-written
     per log)."""
@@ -172,7 +179,7 @@ def write_report(path, results, commit, preset):
       "between their down axes (roll and pitch without heading).")
     w("")
     w("| log | reference | span [s] | attitude RMS / p95 / max [deg] | tilt RMS [deg] | heading RMS [deg] "
-      "| horizontal RMS [m] | vertical RMS [m] | resets (att./transl./re-init.) |")
+      "| horizontal RMS / p95 / max [m] | vertical RMS / p95 / max [m] | resets (att./transl./re-init.) |")
     w("|---|---|---|---|---|---|---|---|---|")
     for r in results:
         if "error" in r:
@@ -183,7 +190,7 @@ def write_report(path, results, commit, preset):
         w(f"| `{r['log']}` | {r['reference_source']} | {fmt(a['span_s'], 1)} | "
           f"{fmt(a['attitude_deg']['rms'])} / {fmt(a['attitude_deg']['p95'])} / {fmt(a['attitude_deg']['max'])} | "
           f"{fmt(a['tilt_deg']['rms'])} | {fmt(a['heading_deg']['rms'])} | "
-          f"{fmt(a.get('horizontal_m', {}).get('rms'))} | {fmt(a.get('vertical_m', {}).get('rms'))} | "
+          f"{triple(a.get('horizontal_m'))} | {triple(a.get('vertical_m'))} | "
           f"{c.get('attitude_resets', '-')}/{c.get('translation_resets', '-')}/{c.get('reinitialisations', '-')} |")
     gt = [r for r in results if "vs_groundtruth" in r]
     if gt:
