@@ -10,6 +10,16 @@
 
 #define TOML_HEADER_ONLY 1  // the implementation compiled here (CMakeLists.txt)
 #define TOML_EXCEPTIONS 0
+// toml++ 3.3 states preconditions of its parser as TOML_ASSERT_ASSUME: an assert with asserts on
+// (the sanitizer build), an optimiser assumption without (clang's __builtin_assume). Malformed
+// text reaches some of them (found by tests/settings' mutated files: parse_key on "[[[1]]]",
+// parse_value; fixed upstream after 3.3, marzer/tomlplusplus PR 301), and a false assumption is
+// undefined behaviour: both are turned off here, so that toml++ goes on to its own parse error
+// ("expected bare key starting character ...": tests/settings/test_errors.cpp; the sanitizer build
+// checks that it gets there without a memory error).
+#include <toml++/impl/preprocessor.h>
+#undef TOML_ASSERT_ASSUME
+#define TOML_ASSERT_ASSUME(expr) static_cast<void>(0)
 #include <toml++/toml.h>
 
 #include "settings/check.hpp"

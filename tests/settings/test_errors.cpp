@@ -19,6 +19,10 @@ struct Bad {
 const Bad kBad[] = {
     {"TOML syntax", "[attitude]\nsigma_r = = 1\n", 2, "", "not valid TOML"},
     {"duplicate key", "[attitude]\nsigma_r = 1.0\nsigma_r = 2.0\n", 3, "", "not valid TOML"},
+    // toml++ 3.3 breaks a precondition of its own on these (src/settings/read.cpp).
+    {"table header without a key", "[attitude]\nsigma_r = 1.0\n[[[1]]]\n", 3, "", "expected bare key"},
+    {"array-of-tables header without a key", "[[=\n", 1, "", "expected bare key"},
+    {"header of blanks", "[  =\n", 1, "", "expected bare key"},
     {"typo in a key", "[attitude]\nsigma_rr = 1.0\n", 2, "[attitude] sigma_rr", "did you mean 'sigma_r'"},
     {"key of another table", "[attitude]\nsigma_gps = 1.0\n", 2, "[attitude] sigma_gps",
      "did you mean [translation] sigma_gps"},
