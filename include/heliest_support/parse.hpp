@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -35,6 +36,18 @@ inline bool parse_u64(const std::string& s, std::uint64_t& v) {
   const unsigned long long x = std::strtoull(s.c_str(), &end, 10);
   if (errno != 0 || !end || *end != '\0') return false;
   v = static_cast<std::uint64_t>(x);
+  return true;
+}
+
+/// A decimal integer that fits a signed 64 bits, the whole of s: an optional '-', then digits (no
+/// '+', no spaces). The most negative value, -2^63, is refused with the rest beyond +-(2^63 - 1).
+inline bool parse_i64(const std::string& s, std::int64_t& v) {
+  const bool negative = !s.empty() && s[0] == '-';
+  std::uint64_t magnitude = 0;
+  if (!parse_u64(negative ? s.substr(1) : s, magnitude) ||
+      magnitude > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    return false;
+  v = negative ? -static_cast<std::int64_t>(magnitude) : static_cast<std::int64_t>(magnitude);
   return true;
 }
 

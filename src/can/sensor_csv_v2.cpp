@@ -2,7 +2,6 @@
 // same format as the Python side (tools/heliest_tools/sensor_csv.py), which the importers write.
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <ostream>
 #include <string>
 
@@ -145,14 +144,11 @@ bool SensorCsvReader::parse_row_v2(const std::vector<std::string>& cells, std::s
   };
   const auto vec3 = [&](int c0, double* v) { return number(c0, v[0]) && number(c0 + 1, v[1]) && number(c0 + 2, v[2]); };
 
-  // time_us: a signed decimal integer, read by the one parser (the digits after an optional '-').
+  // time_us: a signed decimal integer (the one parser's parse_i64).
   const std::string& ts = cell(kTime);
-  const bool negative = !ts.empty() && ts[0] == '-';
-  std::uint64_t mag = 0;
-  if (!heliest_support::parse_u64(negative ? ts.substr(1) : ts, mag) ||
-      mag > static_cast<std::uint64_t>(std::numeric_limits<TimeUs>::max()))
+  TimeUs t = 0;
+  if (!heliest_support::parse_i64(ts, t))
     return why = col(kTime) + (ts.empty() ? ": empty" : ": not a whole number of microseconds: '" + ts + "'"), false;
-  const TimeUs t = negative ? -static_cast<TimeUs>(mag) : static_cast<TimeUs>(mag);
 
   int kind = -1;
   for (int k = 0; k < kKinds; ++k)

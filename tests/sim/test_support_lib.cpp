@@ -154,6 +154,18 @@ TEST(Parse, IntegersAndTriples) {
     EXPECT_FALSE(heliest_support::parse_u64(bad, n)) << bad;
     EXPECT_EQ(n, 9u) << bad;
   }
+  std::int64_t i = 9;
+  EXPECT_TRUE(heliest_support::parse_i64("-42", i));
+  EXPECT_EQ(i, -42);
+  EXPECT_TRUE(heliest_support::parse_i64("9223372036854775807", i));
+  EXPECT_EQ(i, std::numeric_limits<std::int64_t>::max());
+  EXPECT_TRUE(heliest_support::parse_i64("-9223372036854775807", i));
+  EXPECT_EQ(i, -std::numeric_limits<std::int64_t>::max());
+  i = 9;
+  for (const char* bad : {"", "-", "--1", "+1", " 1", "1.0", "-1e3", "9223372036854775808", "-9223372036854775808"}) {
+    EXPECT_FALSE(heliest_support::parse_i64(bad, i)) << bad;
+    EXPECT_EQ(i, 9) << bad;
+  }
   Eigen::Vector3d x(7, 7, 7);
   EXPECT_TRUE(heliest_support::parse_vec3("1,-2.5,3e-3", x));
   EXPECT_EQ(x, Eigen::Vector3d(1, -2.5, 3e-3));
