@@ -58,11 +58,10 @@ def declination_deg(log_path, gps_csv_rows=None):
     return 0.0, "none in the log (no GPS, no declination parameter): 0"
 
 
-def field_check(stem, ref):
+def field_check(m, ref):
     """The magnetometer's field seen through the reference's attitude: its strength (gauss) and dip
     (deg, down positive), medians over the log. Against the World Magnetic Model's at the place, a
     disturbed or mis-calibrated magnetometer shows (the heading is only as good as this)."""
-    m = read_sensor_csv(stem + ".csv").get("magnetometer")
     if not m or len(m["time_us"]) == 0:
         return None
     t = np.asarray(m["time_us"], dtype=float) * 1e-6
@@ -215,8 +214,9 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
     res["reference_source"] = meta["source"] or "?"
     decl, decl_from = declination_deg(log_path)
     res["declination"] = (decl, decl_from)
-    res["field"] = field_check(stem, ref)
-    gps = read_sensor_csv(stem + ".csv").get("gps")
+    sensors = read_sensor_csv(stem + ".csv", kinds=("magnetometer", "gps"))
+    res["field"] = field_check(sensors["magnetometer"], ref)
+    gps = sensors["gps"]
     if gps and len(gps["time_us"]):
         eph = np.asarray(gps["h_acc_m"], dtype=float)
         res["median_eph"] = float(np.nanmedian(eph)) if np.isfinite(eph).any() else None
