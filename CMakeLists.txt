@@ -59,14 +59,16 @@ target_compile_features(heliest_warnings INTERFACE cxx_std_17)
 # file's compile time instantiating them (overload resolution in Eigen's expression templates,
 # about 10-20 s per class and scalar); with HELIEST_EXTERN_TEMPLATES their headers declare these
 # instantiations extern, so the project's other translation units only call them. Consumers of the
-# header-only library see none of this.
+# header-only library see none of this, and it is built only for the project's own targets that
+# link it (EXCLUDE_FROM_ALL: a build of the library alone, as a package or a subdirectory, compiles
+# nothing).
 # (tests/support/ builds a second copy from the same sources for the no-allocation tests.)
 set(HELIEST_INSTANCE_SOURCES
   src/instances/attitude_filter_float.cpp src/instances/attitude_filter_double.cpp
   src/instances/translation_filter_float.cpp src/instances/translation_filter_double.cpp
   src/instances/estimator_float.cpp src/instances/estimator_double.cpp)
 list(TRANSFORM HELIEST_INSTANCE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-add_library(heliest_instances STATIC ${HELIEST_INSTANCE_SOURCES})
+add_library(heliest_instances STATIC EXCLUDE_FROM_ALL ${HELIEST_INSTANCE_SOURCES})
 target_link_libraries(heliest_instances PUBLIC heliest PRIVATE heliest_warnings)
 target_compile_definitions(heliest_instances PUBLIC HELIEST_EXTERN_TEMPLATES)
 target_compile_options(heliest_instances PRIVATE ${HELIEST_FUZZ_COVERAGE})

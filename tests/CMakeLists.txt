@@ -18,6 +18,12 @@ option(HELIEST_TEST_PCH "Precompile GoogleTest and Eigen headers for the test ex
 # CPU-s less, but GCC 12 then reports a false -Warray-bounds inside Eigen's SSE loads of a 1x1
 # matrix in test_properties_attitude.cpp, and -O3 is what users build the header-only code with.)
 set(HELIEST_TEST_OPT "")
+# In the sanitizer build the test files' own code at -O0 (the libraries they call stay at the
+# build's -O1): clang compiles a test file in about half the time at -O0 (61 against 129 CPU-s for
+# one translation unit, measured), and most of a test's run time is in the libraries' code.
+if(HELIEST_SANITIZE)
+  set(HELIEST_TEST_OPT -O0)
+endif()
 
 if(HELIEST_TEST_PCH)
   # The header is compiled with this target's flags; every heliest_add_test target has the same
@@ -38,10 +44,18 @@ function(heliest_test_use_pch target)
   endif()
 endfunction()
 
-# heliest_add_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS ...])
+# heliest_add_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS ...] [RELEASE_ONLY])
 # One gtest executable, its tests discovered into ctest.
+# RELEASE_ONLY: not built in the sanitizer build (HELIEST_SANITIZE). For the suites of closed-form
+# fixed-size math (kernels, quaternions, the filters' equations, their typed property and Monte
+# Carlo suites) and the no-allocation checks: they handle no buffers, indices, input or time, and
+# the code they test runs under the sanitizers anyway, inside the Estimator, the I/O and the fuzz
+# targets. They are two fifths of the sanitizer build's compile time (docs/testing.md).
 function(heliest_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "RELEASE_ONLY" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(T_RELEASE_ONLY AND HELIEST_SANITIZE)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE heliest::heliest heliest_project_flags heliest_test_support GTest::gtest_main
                         ${T_LIBS})

@@ -1,5 +1,5 @@
 heliest_add_test(test_estimator SOURCES test_dead_reckoning.cpp test_estimator.cpp test_estimator_nees.cpp)
-heliest_add_test(test_estimator_no_alloc SOURCES test_estimator_no_alloc.cpp)
+heliest_add_test(test_estimator_no_alloc SOURCES test_estimator_no_alloc.cpp RELEASE_ONLY)
 heliest_no_alloc_test(test_estimator_no_alloc)
 heliest_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp test_integrity.cpp)
 # The Estimator's parts, each on its own (one small translation unit each).

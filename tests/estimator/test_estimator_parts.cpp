@@ -8,6 +8,7 @@
 
 #include "heliest/estimator/accounting.hpp"
 #include "heliest/estimator/alignment.hpp"
+#include "heliest/estimator/disturbance_hold.hpp"
 #include "heliest/estimator/estimator.hpp"
 #include "heliest/estimator/fault_policy.hpp"
 #include "heliest/estimator/imu_check.hpp"
@@ -501,6 +502,34 @@ TEST(VectorAverage, WindowsOfOnePeriodWithTheirWeightedMeanTime) {
   EXPECT_FALSE(avg.add(849000, 849000, Vector3<double>::Zero(), 1.0, period));
   EXPECT_TRUE(avg.add(850000, 850000, Vector3<double>::Zero(), 1.0, period));
   EXPECT_EQ(avg.done().samples, 2u);
+}
+
+// ---- disturbance hold ---------------------------------------------------------------------------
+
+TEST(DisturbanceHold, APeakDecaysWithItsTimeConstantAndALargerSampleReplacesIt) {
+  DisturbanceHold<double> hold;
+  const TimeUs tau = 1000000;
+  EXPECT_EQ(hold.observe(0, 0.2, tau), 0.2);
+  EXPECT_EQ(hold.inflated(tau), 0.2);  // no interval yet: charged as it is
+  // 10 ms later a clean sample: the peak is 0.2 / (1 + 0.01), charged sqrt(1 s / 10 ms) = 10 times.
+  EXPECT_NEAR(hold.observe(10000, 0.0, tau), 0.2 / 1.01, 1e-15);
+  EXPECT_NEAR(hold.inflated(tau), 10 * 0.2 / 1.01, 1e-14);
+  // 2 s of clean samples at 100 Hz: 1.01^-201 of the peak, within 1.5 % of e^-2.01 (the
+  // first-order decay's discretisation error, about dt / (2 tau) per time constant).
+  for (int k = 2; k <= 201; ++k) hold.observe(k * 10000, 0.0, tau);
+  EXPECT_NEAR(hold.held(), 0.2 * std::pow(1.01, -201), 1e-13);
+  EXPECT_NEAR(hold.held() / (0.2 * std::exp(-2.01)), 1.0, 0.015);
+  // A sample above the decayed peak replaces it; NaN leaves it.
+  EXPECT_EQ(hold.observe(2020000, 0.3, tau), 0.3);
+  EXPECT_NEAR(hold.observe(2030000, std::nan(""), tau), 0.3 / 1.01, 1e-15);
+  // Time going backwards decays nothing; tau 0 holds nothing.
+  EXPECT_NEAR(hold.observe(1000000, 0.0, tau), 0.3 / 1.01, 1e-15);
+  EXPECT_EQ(hold.observe(2040000, 0.05, 0), 0.05);
+  EXPECT_EQ(hold.observe(2050000, 0.0, 0), 0.0);
+  EXPECT_EQ(hold.inflated(0), 0.0);
+  // A disturbance within the sensor's own noise is not held.
+  EXPECT_EQ(disturbance_beyond(0.01, 0.02), 0.0);
+  EXPECT_NEAR(disturbance_beyond(0.05, 0.02), 0.03, 1e-17);
 }
 
 }  // namespace

@@ -203,5 +203,60 @@ TEST(EstimatorRecovery, NoRealignmentOnAConsistentRun) {
   EXPECT_FALSE(est.estimate().flags_now & flag_heading_unobserved);
 }
 
+// A vibration that leaves the specific force's norm almost untouched (along the body's x axis, level:
+// 3 m/s^2 at 13 Hz) leaves each 100 ms window (1.3 cycles of it) a mean of +-0.6 m/s^2 along x:
+// 3.6 deg off, gated against a 0.6 deg sigma, consistent in norm (|f| changes by 0.02 m/s^2), for
+// as long as it lasts. Their mean is still gravity: nothing may be re-levelled to one of them.
+TEST(EstimatorRecovery, AVibrationBurstReLevelsNothing) {
+  RawFeed rf(37);
+  rf.feed.tr.roll_amp = 0, rf.feed.tr.pitch_amp = 0, rf.feed.tr.roll0 = 0;  // level and still
+  rf.sigma_accel = 0.02;
+  Est est(config());
+  fly(est, rf, 1, 300);  // 3 s aligned and settled
+  ASSERT_EQ(est.mode(), EstimatorMode::waiting_for_position);
+  for (int k = 301; k <= 1500; ++k) {  // 12 s of vibration
+    const double t = k * rf.feed.dt;
+    est.push(rf.feed.imu<double>(k));
+    AccelerometerSample<double> a = rf.accelerometer(t);
+    a.specific_force.x() += 3.0 * std::sin(2 * pi * 13 * t);
+    est.push(a);
+    if (k % 2 == 0) est.push(rf.magnetometer(t));
+    est.step(SensorFeed::us(t));
+  }
+  EXPECT_EQ(est.estimate().attitude_realignments, 0u);
+  EXPECT_LT(tilt_error(est.estimate().attitude, rf.feed.tr.attitude(15.0)), 1 * deg);
+}
+
+// Rest detection: still, the mean gyro rate of each rest window is the bias (plus the rate noise's
+// sigma_r / sqrt(0.5 s) = 2.2e-4 rad/s, inside sigma_zero_rate 0.02 deg/s = 3.5e-4 rad/s). The
+// oracle is the feed's own bias. Off, the heading's bias is left to the magnetometer, which
+// observes it only as a drift of the heading, slowly.
+TEST(EstimatorRest, AtRestTheMeanRateLearnsTheGyroBiasFast) {
+  double err_on = 0, err_off = 0;
+  for (const bool on : {true, false}) {
+    RawFeed rf(43);
+    rf.feed.tr.roll_amp = 0, rf.feed.tr.pitch_amp = 0;  // still, tilted by roll0
+    // A MEMS accelerometer's noise on the IMU's increments: 0.005 m/s/sqrt(s) is 0.05 m/s^2 per
+    // axis per 10 ms sample, inside the detector's 0.3 m/s^2 (the feed's 0.5 m/s^2 is not).
+    rf.feed.sigma_q = 0.005;
+    EstimatorConfig<double> c = config();
+    c.rest_detection = on;
+    c.attitude.sigma_zero_rate = 0.02 * deg;
+    Est est(c);
+    fly(est, rf, 1, 600);  // 6 s: 1 s aligning, then ten rest windows of 0.5 s
+    const double e = (est.attitude_filter().bias() - rf.feed.bias).norm();
+    (on ? err_on : err_off) = e;
+    if (on) {
+      EXPECT_GE(est.attitude_filter().counters().zero_rate.accepted, 8u);
+    } else {
+      EXPECT_EQ(est.attitude_filter().counters().zero_rate.accepted, 0u);
+    }
+  }
+  std::printf("  bias error after 6 s at rest: %.2e rad/s with rest detection, %.2e without\n", err_on, err_off);
+  // Ten updates of 3.5e-4 over three axes: 1.9e-4 RMS in norm; 99.9 % of chi(3) is 4.03 sigma/sqrt(3) per axis.
+  EXPECT_LT(err_on, 4.03 * 3.5e-4 / std::sqrt(10.0));
+  EXPECT_GT(err_off, 2 * err_on);
+}
+
 }  // namespace
 }  // namespace heliest::test

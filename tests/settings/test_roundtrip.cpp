@@ -190,10 +190,12 @@ TEST(SettingsRoundTrip, EveryStructMemberHasAKey) {
   EXPECT_EQ(member_count<heliest::AttitudeFilterConfig<double>>(), count("attitude"));
   EXPECT_EQ(member_count<heliest::TranslationFilterConfig<double>>(), count("translation"));
   EXPECT_EQ(member_count<heliest::SensorHealthConfig>(), count("health.gps"));
-  // EstimatorConfig: the two filter configs and three SensorHealthConfig, then its own keys; the
-  // [estimator] table also holds MagneticModelSettings' two (the model and its date).
+  // EstimatorConfig: the two filter configs, three SensorHealthConfig and the RestDetectorConfig,
+  // then its own keys; the [estimator] table also holds MagneticModelSettings' two (the model and
+  // its date) and the rest detector's four (rest_*).
   EXPECT_EQ(member_count<heliest::settings::MagneticModelSettings>(), 2U);
-  EXPECT_EQ(member_count<heliest::EstimatorConfig<double>>(), 2 + 3 + count("estimator") - 2);
+  EXPECT_EQ(member_count<heliest::RestDetectorConfig<double>>(), 4U);
+  EXPECT_EQ(member_count<heliest::EstimatorConfig<double>>(), 2 + 3 + 1 + count("estimator") - 2 - 4);
   EXPECT_EQ(member_count<heliest::io::SensorFrames>(), count("imu") + count("magnetometer"));
   // And the printed file holds no key the test's list lacks.
   std::istringstream lines(hs::write_toml(hs::Settings()));

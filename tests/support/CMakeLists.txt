@@ -18,10 +18,13 @@ target_compile_options(heliest_test_alloc_counter PRIVATE "SHELL:-include ${HELI
 # the code under test is counted. The no-allocation executables link this copy instead of
 # heliest_instances (which the deployed programs link, and which knows nothing of the counter); it
 # saves each of them instantiating every filter itself (20-60 CPU-seconds a test under GCC 12).
-add_library(heliest_instances_checked STATIC ${HELIEST_INSTANCE_SOURCES})
-target_link_libraries(heliest_instances_checked PUBLIC heliest PRIVATE heliest_warnings)
-target_compile_definitions(heliest_instances_checked PUBLIC HELIEST_EXTERN_TEMPLATES)
-target_compile_options(heliest_instances_checked PUBLIC "SHELL:-include ${HELIEST_EIGEN_MALLOC_CHECK}")
+# Not in the sanitizer build, where the no-allocation tests are not built (RELEASE_ONLY).
+if(NOT HELIEST_SANITIZE)
+  add_library(heliest_instances_checked STATIC ${HELIEST_INSTANCE_SOURCES})
+  target_link_libraries(heliest_instances_checked PUBLIC heliest PRIVATE heliest_warnings)
+  target_compile_definitions(heliest_instances_checked PUBLIC HELIEST_EXTERN_TEMPLATES)
+  target_compile_options(heliest_instances_checked PUBLIC "SHELL:-include ${HELIEST_EIGEN_MALLOC_CHECK}")
+endif()
 
 # heliest_no_alloc_test(TARGET): makes a heliest_add_test executable a no-allocation one: every
 # source of TARGET and the filter instantiations it calls compiled under the check, the counting
@@ -31,6 +34,9 @@ target_compile_options(heliest_instances_checked PUBLIC "SHELL:-include ${HELIES
 # TARGET's other libraries must not bring heliest_instances (through heliest_project_flags): both
 # copies define the same symbols, and the linker would take either without a word.
 function(heliest_no_alloc_test target)
+  if(NOT TARGET ${target})  # RELEASE_ONLY, in the sanitizer build
+    return()
+  endif()
   get_target_property(libs ${target} LINK_LIBRARIES)
   foreach(lib IN LISTS libs)
     if(TARGET ${lib} AND NOT lib STREQUAL "heliest_project_flags")

@@ -182,11 +182,12 @@ class AttitudeFilter {
   /// Status::ok, or why the config given to the constructor is unusable (Status::bad_noise).
   Status config_status() const { return config_status_; }
 
-  /// Noise figures finite and positive (sigma_w may be 0), limits finite and positive, min_dt < max_dt,
+  /// Noise figures finite and positive (sigma_w and sigma_gyro_scale may be 0), limits finite and positive, min_dt < max_dt,
   /// gates not NaN, min_field_ratio below 1, euler_singularity_margin in (0, pi/2).
   static Status validate(const Config& c) {
     const auto pos = [](Scalar x) { return x > Scalar(0) && std::isfinite(x); };
-    if (!(pos(c.sigma_r) && c.sigma_w >= Scalar(0) && std::isfinite(c.sigma_w) && pos(c.sigma_inclinometer) &&
+    if (!(pos(c.sigma_r) && c.sigma_w >= Scalar(0) && std::isfinite(c.sigma_w) && c.sigma_gyro_scale >= Scalar(0) &&
+          std::isfinite(c.sigma_gyro_scale) && pos(c.sigma_inclinometer) &&
           pos(c.sigma_compass) && pos(c.sigma_attitude) && pos(c.initial_sigma_attitude) && pos(c.initial_sigma_bias) &&
           pos(c.max_rate_norm) && pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.unit_tolerance) &&
           !std::isnan(c.gate_inclinometer) && !std::isnan(c.gate_compass) && !std::isnan(c.gate_attitude) &&
@@ -400,6 +401,8 @@ void AttitudeFilter<Scalar>::advance(const Vec3& w_prev, const Vec3& w_now, Scal
   q_ = propagate_quaternion(q_, w_prev, w_now, dt).canonical();  // eq. 10
   const Mat6 Phi = attitude_transition(w_avg, dt);                 // eq. 17
   Mat6 P = Phi * P_ * Phi.transpose() + attitude_process_noise(w_avg, dt, config_.sigma_r, config_.sigma_w);  // eq. 13
+  if (config_.sigma_gyro_scale > Scalar(0))  // the scale error's share (attitude_filter_config.hpp), theta_c = 1 rad
+    P.template topLeftCorner<3, 3>().diagonal() += (config_.sigma_gyro_scale * config_.sigma_gyro_scale * dt) * w_avg.cwiseAbs();
   P_ = (P + P.transpose()) / Scalar(2);
   last_rate_ = w_now;
   ++counters_.propagations;

@@ -16,6 +16,15 @@ struct AttitudeFilterConfig {
   Scalar sigma_r = Scalar(0.009 * deg);     ///< rad/s/sqrt(Hz)
   Scalar sigma_w = Scalar(0.0005012 * deg); ///< rad/s^2/sqrt(Hz)
 
+  /// The gyros' scale-factor error (1 sigma, a fraction: the data sheet's sensitivity tolerance).
+  /// A scale error s turns a rotation by theta into an attitude error s theta, coherent over the
+  /// rotation, which white rate noise cannot represent. Modelled as attitude noise that grows with
+  /// the angle turned about each body axis: per step, var_i += sigma_gyro_scale^2 |dtheta_i| theta_c
+  /// with theta_c = 1 rad, the coherence angle (exact for a rotation of 1 rad, conservative for
+  /// oscillations below it, short for longer ones). 0, the paper's (a QRS11's scale is within
+  /// 0.05 %): none.
+  Scalar sigma_gyro_scale = Scalar(0);
+
   // Attitude sensors (section 3): sigma = 0.01, taken as rad per sample.
   Scalar sigma_inclinometer = Scalar(0.01);  ///< rad, each of roll and pitch
   Scalar sigma_compass = Scalar(0.01);       ///< rad, yaw

@@ -20,11 +20,13 @@
 // No heap after construction, no exceptions, no locks or blocking in step() or push().
 
 #include <cstddef>
+#include <cstdint>
 
 #include "heliest/attitude/attitude_filter.hpp"
 #include "heliest/estimator/accounting.hpp"
 #include "heliest/estimator/alignment.hpp"
 #include "heliest/estimator/dead_reckoning.hpp"
+#include "heliest/estimator/disturbance_hold.hpp"
 #include "heliest/estimator/divergence_monitor.hpp"
 #include "heliest/estimator/estimate.hpp"
 #include "heliest/estimator/estimator_config.hpp"
@@ -112,8 +114,20 @@ class Estimator {
   /// into the window's average; a completed window is fused as an inclinometer sample.
   void take_accelerometer(const AccelerometerSample<Scalar>& s);
 
-  /// tilt_from_imu: the IMU sample's own specific force (over its interval dt) into the average.
-  void take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt);
+  /// tilt_from_imu: the IMU sample's own specific force (over its interval dt) into the average,
+  /// turned into navigation axes by C_bn (the identity while aligning: the windows are in body axes).
+  void take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt, const Matrix3<Scalar>& C_bn);
+
+  /// The part of sigma above sigma0 (rad): sqrt(sigma^2 - sigma0^2), 0 when not above.
+  static Scalar excess(Scalar sigma, Scalar sigma0);
+
+  /// rest_detection: one IMU sample into the rest detector; each rest window's mean rate is a
+  /// zero-rate update of the gyro bias.
+  void detect_rest(const ImuSample<Scalar>& s, Scalar dt);
+
+  /// Forgets the open tilt window, the recovery timers and the tilt votes (the attitude has jumped
+  /// or the windows change axes).
+  void restart_tilt_windows();
 
   /// A completed window: roll and pitch of its mean, fused on the inclinometers' slot.
   void fuse_tilt(const typename VectorAverage<Scalar>::Window& w);
@@ -206,7 +220,18 @@ class Estimator {
   bool have_last_[sensor_count] = {};
   Vec3 last_value_[sensor_count] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // the stuck detector's
   ImuInput<Scalar> imu_;
-  VectorAverage<Scalar> tilt_average_;  // accelerometer (or, tilt_from_imu, IMU) specific force
+  VectorAverage<Scalar> tilt_average_;  // accelerometer (or, tilt_from_imu, IMU) specific force:
+                                        // navigation axes once aligned, body axes while aligning
+  DisturbanceHold<Scalar> accel_hold_, field_hold_;  // the vector sensors' recent disturbance (rad)
+  RestDetector<Scalar> rest_;
+  Vec3 prev_tilt_mean_ = Vec3::Zero();  // the previous tilt window's mean, navigation axes
+  bool have_prev_tilt_ = false;
+  Vec3 rest_sum_ = Vec3::Zero();  // the open rest window's rate integral (rad) and span (s)
+  Scalar rest_span_ = Scalar(0);
+  struct TiltVotes {  // the consistent, disagreeing tilt windows of the running disagreement
+    Vec3 sum_nav = Vec3::Zero();  // their means in navigation axes, summed
+    std::uint32_t count = 0;
+  } tilt_votes_;
   TimeUs last_accelerometer_us_ = 0;    // the raw samples' order
   bool have_accelerometer_ = false;
   bool heading_aligned_ = false;                 // a heading source has aligned the heading

@@ -10,6 +10,7 @@
 #include "heliest/common/status.hpp"
 #include "heliest/common/time.hpp"
 #include "heliest/estimator/recovery_monitor.hpp"
+#include "heliest/estimator/rest_detector.hpp"
 #include "heliest/math/types.hpp"
 #include "heliest/translation/translation_filter_config.hpp"
 
@@ -90,6 +91,18 @@ struct EstimatorConfig {
   Scalar accelerometer_disturbance_gain = Scalar(1.4142135623730951);
   Scalar field_strength_gain = Scalar(1);
   Scalar field_dip_gain = Scalar(1);
+  /// The disturbance each vector sample shows (the inflation of its sigma above) is held as a peak
+  /// that decays with this time constant (disturbance_hold.hpp): in a disturbed stretch a sample
+  /// that happens to look clean stays weighted down. 0: each sample's own alone.
+  TimeUs disturbance_hold_us = 1000000;
+  /// Rest detection (rest_detector.hpp): while the gyro and the specific force are quiet, the mean
+  /// gyro rate over each rest window of rest.min_duration observes the gyro bias
+  /// (AttitudeFilter::update_zero_rate with attitude.sigma_zero_rate). Off by default: a vehicle
+  /// that can hover or cruise as smoothly as it stands (the paper's simulated A109) would be
+  /// taken for still. A build that defines HELIEST_NO_REST_DETECTION compiles the detector and
+  /// the zero-rate update out (about 2 KB of a Cortex-M4F's flash) and refuses true (bad_noise).
+  bool rest_detection = false;
+  RestDetectorConfig<Scalar> rest;
   // Alignment and recovery (docs/estimator.md, "Recovery and tilt without a heading").
   /// With a tilt sample but no heading sample for this long, align the tilt alone: heading held on
   /// the gyros, its variance that of an unknown angle, flagged unobserved until a heading sample
@@ -135,7 +148,12 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
                   c.field_strength_gain >= Scalar(0) && c.field_dip_gain >= Scalar(0) &&
                   c.accelerometer_disturbance_gain < std::numeric_limits<Scalar>::infinity() &&
                   c.field_strength_gain < std::numeric_limits<Scalar>::infinity() &&
-                  c.field_dip_gain < std::numeric_limits<Scalar>::infinity();
+                  c.field_dip_gain < std::numeric_limits<Scalar>::infinity() && c.disturbance_hold_us >= 0 &&
+                  RestDetector<Scalar>::validate(c.rest) == Status::ok
+#ifdef HELIEST_NO_REST_DETECTION
+                  && !c.rest_detection
+#endif
+      ;
   return ok ? Status::ok : Status::bad_noise;
 }
 

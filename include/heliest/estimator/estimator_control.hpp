@@ -15,7 +15,7 @@ Estimator<Scalar, I, A, H>::Estimator(const Config& config)
     : config_(config), attitude_(config.attitude), translation_(config.translation), dr_(config.translation),
       health_{SensorHealthMachine(), SensorHealthMachine(config.inclinometer_health),
               SensorHealthMachine(config.compass_health), SensorHealthMachine(config.gps_health)},
-      monitor_(config.attitude_nis_limit, config.attitude_nis_window) {
+      monitor_(config.attitude_nis_limit, config.attitude_nis_window), rest_(config.rest) {
   config_status_ = validate(config);
   if (config_status_ == Status::ok) config_status_ = attitude_.config_status();
   if (config_status_ == Status::ok) config_status_ = translation_.config_status();
@@ -59,9 +59,10 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
   if (mode_ == EstimatorMode::waiting_for_attitude) {
     imu_.accept(s, v.dt, config_.imu_period_us, config_.max_imu_gap_us);
     count(st, Status::not_initialised, st.unused);
-    if (config_.tilt_from_imu) take_imu_tilt(s, v.dt);  // the IMU's tilt aligns the attitude
+    if (config_.tilt_from_imu) take_imu_tilt(s, v.dt, Matrix3<Scalar>::Identity());  // aligns the attitude
     return;
   }
+  const Matrix3<Scalar> C_before = attitude_.quaternion().body_to_nav();
   if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
     const ImuSample<Scalar> b = imu_.bridge(v.missing);
     propagate(b.delta_theta, b.delta_velocity, b.rates, v.missing);
@@ -77,7 +78,14 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
   ++estimate_.steps;
   st.last_time_us = s.time_us;
   count(st, Status::ok, st.fused);
-  if (config_.tilt_from_imu) take_imu_tilt(s, v.dt);  // after the step: its attitude is recorded
+#ifndef HELIEST_NO_REST_DETECTION  // a flash-limited build's switch (estimator_config.hpp)
+  if (config_.rest_detection) detect_rest(s, v.dt);
+#endif
+  // After the step (its attitude is recorded); an increment's force is in the mean of the interval's
+  // start and end axes, as the translational filter takes it (nominal_motion.hpp).
+  if (config_.tilt_from_imu)
+    take_imu_tilt(s, v.dt, s.rates ? Matrix3<Scalar>(attitude_.quaternion().body_to_nav())
+                                   : Matrix3<Scalar>((C_before + attitude_.quaternion().body_to_nav()) / Scalar(2)));
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -101,7 +109,7 @@ void Estimator<Scalar, I, A, H>::try_align(Sensor k, TimeUs t) {
   const Quat q0 = alignment_.attitude();
   if (attitude_.initialise(q0, Vec3::Zero(), start_covariance(q0, alignment_.ready())) != Status::ok) return;
   heading_aligned_ = alignment_.ready();
-  tilt_timer_.reset(), heading_timer_.reset();
+  restart_tilt_windows();  // the windows from now on are in navigation axes
   dr_.initialise_attitude(q0);
   mode_ = EstimatorMode::waiting_for_position;
 }
@@ -135,8 +143,9 @@ void Estimator<Scalar, I, A, H>::reinitialise() {
   attitude_.reset(), translation_.reset(), dr_.reset(), alignment_.reset(), history_.clear();
   heading_aligned_ = false, have_f_ = have_m_ = false;
   have_gps_velocity_ = have_gps_acceleration_ = false;
-  tilt_timer_.reset(), heading_timer_.reset();
-  if (config_.tilt_from_imu) tilt_average_.reset();  // the window would span the gap
+  restart_tilt_windows();  // a window would span the gap
+  accel_hold_.reset(), field_hold_.reset(), rest_.reset();
+  rest_sum_.setZero(), rest_span_ = Scalar(0);
   mode_ = EstimatorMode::waiting_for_attitude;
   ++estimate_.reinitialisations;
 }

@@ -42,8 +42,17 @@ void Estimator<Scalar, I, A, H>::align_heading(Scalar dpsi, Scalar sigma) {
   history_.correct_attitudes(heading_rotation(dpsi));
   heading_aligned_ = true;
   heading_timer_.reset();
+  tilt_average_.reset(), tilt_votes_ = {}, have_prev_tilt_ = false;  // their navigation axes have turned
   health_[index(Sensor::compass)].restore();
   monitor_.reset();
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::restart_tilt_windows() {
+  tilt_average_.reset();
+  tilt_timer_.reset(), heading_timer_.reset();
+  tilt_votes_ = {};
+  have_prev_tilt_ = false;
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -59,7 +68,7 @@ void Estimator<Scalar, I, A, H>::realign_tilt(TimeUs t, const Vec3& f, Scalar si
   if (attitude_.initialise(q, attitude_.bias(), P) != Status::ok) return;
   history_.correct_attitudes(corr);
   heading_aligned_ = false;  // the next heading sample aligns it
-  tilt_timer_.reset(), heading_timer_.reset();
+  restart_tilt_windows();
   health_[index(Sensor::inclinometer)].restore();
   monitor_.reset();
   ++estimate_.attitude_realignments;

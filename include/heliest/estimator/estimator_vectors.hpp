@@ -4,14 +4,15 @@
 // Accelerometer: the tilt sensor, in the inclinometers' place (their slot, health machine, gate and
 // update, with EstimatorConfig::sigma_accelerometer_tilt). Each sample is checked (time, order,
 // NaN, zero, an axis at or beyond accelerometer_range_per_axis: counted invalid), then averaged over
-// attitude_sensor_period_us (vector_average.hpp); each completed window's mean becomes roll and pitch
-// (attitude/vector_sensors.hpp) at the window's mean time, fused against the attitude of that time.
-// With tilt_from_imu the IMU samples' own specific force feeds the same average instead.
+// attitude_sensor_period_us (vector_average.hpp; in navigation axes once aligned); each completed
+// window's mean is a gravity-direction update at the window's mean time, against the attitude of
+// that time. With tilt_from_imu the IMU samples' own specific force feeds the same average instead.
 //
-// Magnetometer: the heading sensor, in the compass's place. Tilt compensation uses the roll and
-// pitch of the filter's attitude at the sample's time (the step history; while aligning, the tilt
-// the alignment has), not a second sensor's reading; the declination is added. All of it runs in
-// step(), on the loop's thread. The reference field (strength and dip) is learned from the first
+// Magnetometer: the heading sensor, in the compass's place: the field turned into navigation axes
+// with the filter's whole attitude at the sample's time (the step history; while aligning, the tilt
+// the alignment has), its heading against the reference's. Both sensors' sigmas follow their
+// disturbance, held (disturbance_hold.hpp). Rest detection (detect_rest) turns still stretches into
+// zero-rate updates of the gyro bias. All of it runs in step(), on the loop's thread. The reference field (strength and dip) is learned from the first
 // sample unless configured; it tells a consistent field from a disturbed one (estimator_recovery.hpp).
 
 #include "heliest/attitude/adaptive_noise.hpp"
@@ -19,6 +20,28 @@
 #include "heliest/estimator/estimator.hpp"
 
 namespace heliest {
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Scalar Estimator<Scalar, I, A, H>::excess(Scalar sigma, Scalar sigma0) {
+  return sigma > sigma0 ? std::sqrt((sigma - sigma0) * (sigma + sigma0)) : Scalar(0);  // NaN: 0
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::detect_rest(const ImuSample<Scalar>& s, Scalar dt) {
+  const Vec3 rate = s.rates ? s.delta_theta : Vec3(s.delta_theta / dt);
+  const Vec3 f = s.rates ? s.delta_velocity : Vec3(s.delta_velocity / dt);
+  if (!rest_.observe(rate, f, dt)) {
+    rest_sum_.setZero(), rest_span_ = Scalar(0);
+    return;
+  }
+  // Disjoint windows of rest.min_duration, each one update: the mean rate of a window is b + the
+  // mean of the rate noise (sigma_r^2 / T) + whatever rotation the thresholds let through
+  // (attitude.sigma_zero_rate covers both).
+  rest_sum_ += rate * dt, rest_span_ += dt;
+  if (rest_span_ < config_.rest.min_duration) return;
+  attitude_.update_zero_rate(Vec3(rest_sum_ / rest_span_), Scalar(0));
+  rest_sum_.setZero(), rest_span_ = Scalar(0);
+}
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::take_accelerometer(const AccelerometerSample<Scalar>& s) {
@@ -33,15 +56,19 @@ void Estimator<Scalar, I, A, H>::take_accelerometer(const AccelerometerSample<Sc
   if (!(f.cwiseAbs().maxCoeff() > Scalar(0))) return count(st, Status::degenerate_vector, st.invalid);
   have_accelerometer_ = true, last_accelerometer_us_ = s.time_us;
   ++st.averaged;
-  if (tilt_average_.add(s.time_us, s.time_us, f, Scalar(1), config_.attitude_sensor_period_us))
+  // Once aligned, in navigation axes with the attitude of the sample's time.
+  const Vec3 v = mode_ == EstimatorMode::waiting_for_attitude
+                     ? f
+                     : Vec3(attitude_record(s.time_us).body_to_nav() * f);
+  if (tilt_average_.add(s.time_us, s.time_us, v, Scalar(1), config_.attitude_sensor_period_us))
     fuse_tilt(tilt_average_.done());
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-void Estimator<Scalar, I, A, H>::take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt) {
+void Estimator<Scalar, I, A, H>::take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt, const Matrix3<Scalar>& C_bn) {
   // Increments: the mean specific force over (t - dt, t], valid at the interval's middle; rates: at t.
   const TimeUs t = s.rates ? s.time_us : s.time_us - TimeUs(std::llround(double(dt) * 5e5));
-  const Vec3 weighted = s.rates ? Vec3(s.delta_velocity * dt) : s.delta_velocity;
+  const Vec3 weighted = C_bn * (s.rates ? Vec3(s.delta_velocity * dt) : s.delta_velocity);
   if (!tilt_average_.add(s.time_us, t, weighted, dt, config_.attitude_sensor_period_us)) return;
   inputs_.note_derived(Sensor::inclinometer);
   ++status(Sensor::inclinometer).averaged;  // fuse_tilt moves the window's one count to its outcome
@@ -53,7 +80,13 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   SensorStatus& st = status(Sensor::inclinometer);
   --st.averaged;  // the window's last sample: its outcome is counted below
   if (!admissible(Sensor::inclinometer, w.time_us, is_finite(w.mean))) return;
-  const Vec3 f = w.mean;
+  // Aligned, the window was averaged in navigation axes (through the gyro-propagated attitude of
+  // each sample, so a fast rotation does not smear it): its mean is seen in the body axes of the
+  // window's time, q_at. The attitude error over a window is common to its samples: the update's
+  // Jacobian is the one of a single sample at that time.
+  const bool nav = mode_ != EstimatorMode::waiting_for_attitude;
+  const Quat q_at = nav ? attitude_record(w.time_us) : Quat();
+  const Vec3 f = nav ? Vec3(q_at.rotation_matrix() * w.mean) : w.mean;
   if (!(f.norm() >= config_.attitude.min_specific_force)) return count(st, Status::degenerate_vector, st.invalid);
   last_f_ = f, last_f_us_ = w.time_us, have_f_ = true;
   // The vehicle's own acceleration, from the GPS-aided velocity's change between fixes (not the
@@ -64,14 +97,34 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   const Vec3 f_pred = a_nav - Vec3(Scalar(0), Scalar(0), Scalar(g0));
   const Scalar sigma0 = config_.sigma_accelerometer_tilt > Scalar(0) ? config_.sigma_accelerometer_tilt
                                                                       : config_.attitude.sigma_gravity;
-  // Weighted by the acceleration the filter does not know of: the norm's departure from the prediction.
-  const Scalar sigma = gravity_sigma(sigma0, f, f_pred, config_.accelerometer_disturbance_gain);
+  // Weighted by the acceleration the filter does not know of: the norm's departure from the
+  // prediction, and the window's own spread (vibration, a tap, a shake: a window whose samples
+  // scatter by s has a mean whose direction is not known better than s / |f|, as the disturbance
+  // need not average out within it).
+  // The change from the previous window's mean (both in navigation axes, so turning does not
+  // count): / sqrt(2), the error of one window's mean if the two are independent.
+  const Scalar change = nav && have_prev_tilt_ ? (w.mean - prev_tilt_mean_).norm() / std::sqrt(Scalar(2)) : Scalar(0);
+  if (nav) prev_tilt_mean_ = w.mean, have_prev_tilt_ = true;
+  const Scalar own = std::hypot(excess(gravity_sigma(sigma0, f, f_pred, config_.accelerometer_disturbance_gain), sigma0),
+                                change / f.norm());
+  accel_hold_.observe(w.time_us, disturbance_beyond(own, sigma0), config_.disturbance_hold_us);
+  const Scalar sigma = std::hypot(sigma0, std::max(own, accel_hold_.inflated(config_.disturbance_hold_us)));
   apply_attitude_sensor(
       Sensor::inclinometer, w.time_us, f, [&] { alignment_.gravity(f, w.time_us); },
       [&](auto& filter, const Quat& q) { return filter.update_gravity_at(q, f, a_nav, sigma); });
-  if (mode_ != EstimatorMode::waiting_for_attitude &&
-      outvoted(tilt_timer_, Sensor::inclinometer, w.time_us, gravity_consistent(w.time_us, f)))
-    realign_tilt(w.time_us, f, sigma0);
+  if (!nav || mode_ == EstimatorMode::waiting_for_attitude) return;
+  // Recovery: the tilt is re-levelled to the mean of the consistent windows that disagreed, and only
+  // when that mean itself disagrees (a burst of vibration scatters the windows, not their mean).
+  if (!tilt_timer_.running()) tilt_votes_ = {};
+  const bool consistent = gravity_consistent(w.time_us, f);
+  const bool due = outvoted(tilt_timer_, Sensor::inclinometer, w.time_us, consistent);
+  if (consistent && st.last == Status::rejected_by_gate) tilt_votes_.sum_nav += w.mean, ++tilt_votes_.count;
+  if (!due || tilt_votes_.count == 0) return;
+  const Vec3 mean_nav = tilt_votes_.sum_nav / Scalar(tilt_votes_.count);
+  const Scalar off = std::atan2(mean_nav.cross(f_pred).norm(), mean_nav.dot(f_pred));
+  if (off > std::sqrt(config_.attitude.gate_gravity) * sigma0)
+    return realign_tilt(w.time_us, Vec3(q_at.rotation_matrix() * mean_nav), sigma0);
+  tilt_timer_.reset(), tilt_votes_ = {};  // the windows were disturbed, the estimate is right
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -92,7 +145,10 @@ void Estimator<Scalar, I, A, H>::fuse_magnetometer(const MagnetometerSample<Scal
   last_m_ = s.field, have_m_ = true;
   // The heading's sigma (one magnetometer sample's heading after tilt compensation), inflated by the
   // field's departure from the reference in strength and dip (a magnet, a motor current).
-  const Scalar sigma = field_sigma(sigma0, s.field, q_at, field_ref_, config_.field_strength_gain, config_.field_dip_gain);
+  const Scalar own =
+      excess(field_sigma(sigma0, s.field, q_at, field_ref_, config_.field_strength_gain, config_.field_dip_gain), sigma0);
+  field_hold_.observe(s.time_us, disturbance_beyond(own, sigma0), config_.disturbance_hold_us);
+  const Scalar sigma = std::hypot(sigma0, std::max(own, field_hold_.inflated(config_.disturbance_hold_us)));
   if (!aligning && !heading_aligned_) {  // tilt-only start or a tilt re-alignment: this aligns the heading
     mark_used(Sensor::compass, s.time_us);
     if (stuck(Sensor::compass, s.field)) return;

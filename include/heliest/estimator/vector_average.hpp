@@ -1,7 +1,8 @@
 #pragma once
 // The average of a vector sensor over consecutive windows of a fixed period: the accelerometer's
 // specific force (or the IMU's own, with tilt_from_imu) averaged over the attitude-sensor period
-// before it is turned into roll and pitch. A real IMU's accelerometers see vibration of several
+// before it is fused as the gravity direction (the Estimator hands it the samples in navigation
+// axes once aligned, so a rotation during the window does not smear the mean). A real IMU's accelerometers see vibration of several
 // m/s^2 at the rotor's frequencies; the window's mean is the tilt sensor the paper's inclinometers
 // (pendulums, mechanically low-passed) were.
 //
