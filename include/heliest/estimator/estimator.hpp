@@ -129,7 +129,7 @@ class Estimator {
   /// or the windows change axes).
   void restart_tilt_windows();
 
-  /// A completed window: roll and pitch of its mean, fused on the inclinometers' slot.
+  /// A completed window: its mean as the gravity direction, fused on the inclinometers' slot.
   void fuse_tilt(const typename VectorAverage<Scalar>::Window& w);
 
   /// One magnetometer sample: the heading at the roll and pitch of its time, fused as a compass.

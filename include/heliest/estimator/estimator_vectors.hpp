@@ -12,8 +12,9 @@
 // with the filter's whole attitude at the sample's time (the step history; while aligning, the tilt
 // the alignment has), its heading against the reference's. Both sensors' sigmas follow their
 // disturbance, held (disturbance_hold.hpp). Rest detection (detect_rest) turns still stretches into
-// zero-rate updates of the gyro bias. All of it runs in step(), on the loop's thread. The reference field (strength and dip) is learned from the first
-// sample unless configured; it tells a consistent field from a disturbed one (estimator_recovery.hpp).
+// zero-rate updates of the gyro bias. All of it runs in step(), on the loop's thread. The reference
+// field (strength and dip) is learned from the first sample unless configured; it tells a
+// consistent field from a disturbed one (estimator_recovery.hpp).
 
 #include "heliest/attitude/adaptive_noise.hpp"
 #include "heliest/attitude/vector_sensors.hpp"
@@ -98,11 +99,10 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   const Scalar sigma0 = config_.sigma_accelerometer_tilt > Scalar(0) ? config_.sigma_accelerometer_tilt
                                                                       : config_.attitude.sigma_gravity;
   // Weighted by the acceleration the filter does not know of: the norm's departure from the
-  // prediction, and the window's own spread (vibration, a tap, a shake: a window whose samples
-  // scatter by s has a mean whose direction is not known better than s / |f|, as the disturbance
-  // need not average out within it).
-  // The change from the previous window's mean (both in navigation axes, so turning does not
-  // count): / sqrt(2), the error of one window's mean if the two are independent.
+  // prediction, and the change from the previous window's mean (both in navigation axes, so
+  // turning does not count; / sqrt(2), the error of one mean if the two are independent: a tap, a
+  // translation, vibration the window does not average out). What stands out of sigma0 is held
+  // and charged to the next windows as a shared error (disturbance_hold.hpp).
   const Scalar change = nav && have_prev_tilt_ ? (w.mean - prev_tilt_mean_).norm() / std::sqrt(Scalar(2)) : Scalar(0);
   if (nav) prev_tilt_mean_ = w.mean, have_prev_tilt_ = true;
   const Scalar own = std::hypot(excess(gravity_sigma(sigma0, f, f_pred, config_.accelerometer_disturbance_gain), sigma0),
