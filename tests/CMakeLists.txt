@@ -18,12 +18,9 @@ option(HELIEST_TEST_PCH "Precompile GoogleTest and Eigen headers for the test ex
 # CPU-s less, but GCC 12 then reports a false -Warray-bounds inside Eigen's SSE loads of a 1x1
 # matrix in test_properties_attitude.cpp, and -O3 is what users build the header-only code with.)
 set(HELIEST_TEST_OPT "")
-# In the sanitizer build the test files' own code at -O0 (the libraries they call stay at the
-# build's -O1): clang compiles a test file in about half the time at -O0 (61 against 129 CPU-s for
-# one translation unit, measured), and most of a test's run time is in the libraries' code.
-if(HELIEST_SANITIZE)
-  set(HELIEST_TEST_OPT -O0)
-endif()
+# (-O0 for the test files in the sanitizer build was tried: clang compiles one in half the time,
+# 61 against 129 CPU-s, but the flight truths and simulations the tests integrate are their own
+# code, and the fault-injection tests ran ten times slower, 4.7 -> 44 s: the pass took longer.)
 
 if(HELIEST_TEST_PCH)
   # The header is compiled with this target's flags; every heliest_add_test target has the same
