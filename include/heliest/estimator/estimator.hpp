@@ -125,8 +125,11 @@ class Estimator {
   /// zero-rate update of the gyro bias.
   void detect_rest(const ImuSample<Scalar>& s, Scalar dt);
 
-  /// Forgets the open tilt window, the recovery timers and the tilt votes (the attitude has jumped
-  /// or the windows change axes).
+  /// Forgets the open tilt window, the previous window's mean and the tilt votes (the windows'
+  /// navigation axes have turned).
+  void forget_tilt_windows();
+
+  /// The same and the recovery timers (the attitude has jumped or the windows change axes).
   void restart_tilt_windows();
 
   /// A completed window: its mean as the gravity direction, fused on the inclinometers' slot.

@@ -42,17 +42,22 @@ void Estimator<Scalar, I, A, H>::align_heading(Scalar dpsi, Scalar sigma) {
   history_.correct_attitudes(heading_rotation(dpsi));
   heading_aligned_ = true;
   heading_timer_.reset();
-  tilt_average_.reset(), tilt_votes_ = {}, have_prev_tilt_ = false;  // their navigation axes have turned
+  forget_tilt_windows();  // their navigation axes have turned
   health_[index(Sensor::compass)].restore();
   monitor_.reset();
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-void Estimator<Scalar, I, A, H>::restart_tilt_windows() {
+void Estimator<Scalar, I, A, H>::forget_tilt_windows() {
   tilt_average_.reset();
-  tilt_timer_.reset(), heading_timer_.reset();
   tilt_votes_ = {};
   have_prev_tilt_ = false;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::restart_tilt_windows() {
+  forget_tilt_windows();
+  tilt_timer_.reset(), heading_timer_.reset();
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
