@@ -165,6 +165,8 @@ std::vector<Key> make_keys() {
        "the magnetometer's sigma grows by this times the field's dip departure from the reference"},
       {"estimator", "disturbance_hold_us", Part::estimator, TIME(estimator.disturbance_hold_us), "us", ">= 0; 0: none",
        "a vector sample's disturbance is held as a peak decaying with this time constant (weights the next ones down)"},
+      {"estimator", "tilt_lowpass_us", Part::estimator, TIME(estimator.tilt_lowpass_us), "us", ">= 0; 0: none",
+       "each tilt window is low-passed (two first-order stages of this time constant) in the gyros' own frame"},
       {"estimator", "rest_detection", Part::estimator, BOOL(estimator.rest_detection), "", "true or false",
        "while the gyro and specific force are quiet, the mean gyro rate observes the bias ([attitude] sigma_zero_rate)"},
       {"estimator", "rest_max_rate", Part::estimator, REAL(estimator.rest.max_rate), "rad/s", "> 0, finite",

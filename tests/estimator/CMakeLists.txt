@@ -11,4 +11,4 @@ target_include_directories(test_estimator_parts PRIVATE ${PROJECT_SOURCE_DIR}/sr
 # accuracy and velocity (issue 12).
 heliest_add_test(test_estimator_raw SOURCES test_raw_inputs.cpp)
 # Tilt without a heading source, a late heading, recovery from large errors (issue 13).
-heliest_add_test(test_estimator_recovery SOURCES test_estimator_recovery.cpp)
+heliest_add_test(test_estimator_recovery SOURCES test_estimator_recovery.cpp test_tilt_lowpass.cpp)

@@ -6,6 +6,7 @@
 
 #include "heliest/common/chi_square.hpp"
 #include "heliest/estimator/estimator.hpp"
+#include "raw_feed.hpp"
 #include "sensor_feed.hpp"
 #include "support.hpp"
 
@@ -77,6 +78,47 @@ TEST(EstimatorConsistency, BothFiltersNeesInsideChiSquareBounds) {
   EXPECT_LT(n.attitude, hi);
   EXPECT_GT(n.translation, lo);
   EXPECT_LT(n.translation, hi);
+}
+
+// The attitude filter's consistency with the raw vector updates: accelerometer windows and
+// magnetometer samples (raw_feed.hpp: gravity and a known field turned by the truth's closed-form
+// attitude, white noise), the Estimator aligning itself from them. The sensors' sigmas are the
+// feed's own: a window of 10 accelerometer samples of 0.3 m/s^2 is 0.3 / sqrt(10) / g0 in direction,
+// a field sample of 0.002 G per axis against 0.2 G horizontal 0.01 rad of heading. The weights that
+// follow the disturbance cannot tell noise from a disturbance and inflate a little (they may only
+// make it conservative); the bound with teeth is the upper one, and the ANEES must stay above a
+// quarter of the lower one (sigmas four times too large fail it).
+TEST(EstimatorConsistency, AttitudeNeesWithTheVectorUpdates) {
+  const int runs = 20;
+  double nees = 0;
+  long count = 0;
+  for (int run = 0; run < runs; ++run) {
+    RawFeed rf(300 + run);
+    EstimatorConfig<double> c = raw_feed_config();
+    c.sigma_accelerometer_tilt = 0.3 / std::sqrt(10.0) / g0;
+    c.sigma_magnetometer_heading = 0.01;
+    Estimator<double> est(c);
+    for (int k = 1; k <= 3000; ++k) {  // 30 s
+      const double t = k * rf.feed.dt;
+      est.push(rf.feed.imu<double>(k));
+      est.push(rf.accelerometer(t));
+      if (k % 2 == 0) est.push(rf.magnetometer(t));
+      const auto& e = est.step(SensorFeed::us(t));
+      if (k % 10 == 0 && t > 10.0) {
+        Eigen::Matrix<double, 6, 1> d;
+        d.head<3>() = rf.feed.tr.attitude(t).small_angle_from(e.attitude);
+        d.tail<3>() = rf.feed.bias - e.gyro_bias;
+        nees += d.dot(est.attitude_filter().covariance().ldlt().solve(d));
+        ++count;
+      }
+    }
+    EXPECT_EQ(est.estimate().attitude_realignments, 0u);
+  }
+  const double anees = nees / count;
+  const double lo = chi_square_quantile(0.025, 6 * runs) / runs, hi = chi_square_quantile(0.975, 6 * runs) / runs;
+  std::printf("  ANEES attitude with the vector updates %.3f (chi-square 95 %%: [%.3f, %.3f])\n", anees, lo, hi);
+  EXPECT_LT(anees, hi);
+  EXPECT_GT(anees, lo / 4);
 }
 
 }  // namespace

@@ -227,6 +227,41 @@ TEST(EstimatorRecovery, AVibrationBurstReLevelsNothing) {
   EXPECT_LT(tilt_error(est.estimate().attitude, rf.feed.tr.attitude(15.0)), 1 * deg);
 }
 
+// Shaken horizontally by 2 g at 1.2 Hz and 1.5 g at 1.5 Hz (a hand, a test stand: the velocity
+// stays within +-2.6 m/s) for 30 s while it rolls and pitches: each 100 ms window's mean is up to
+// 60 deg off gravity. Low-passed by two stages of 1 s in the gyros' frame, what is left of the shake
+// is a / (1 + (2 pi f tau)^2): 0.34 and 0.16 m/s^2, a tilt of 1.98 and 0.95 deg in amplitude, 1.55
+// deg RMS together; the estimate, weighting them by their own change, must do at least that well.
+// Without the low-pass the windows are weighted down to nothing and the tilt is the gyros' alone.
+TEST(EstimatorRecovery, AShakenBodyKeepsItsTiltThroughTheLowPass) {
+  double rms[2] = {0, 0};
+  for (const bool on : {false, true}) {
+    RawFeed rf(47);
+    EstimatorConfig<double> c = config();
+    c.tilt_lowpass_us = on ? 1000000 : 0;
+    Est est(c);
+    fly(est, rf, 1, 300);  // 3 s still
+    double sum = 0;
+    int n = 0;
+    for (int k = 301; k <= 3300; ++k) {
+      const double t = k * rf.feed.dt, s = t - 3.0;
+      const Eigen::Vector3d a_n(2 * g0 * std::sin(2 * pi * 1.2 * s), 1.5 * g0 * std::sin(2 * pi * 1.5 * s), 0);
+      est.push(rf.feed.imu<double>(k));
+      AccelerometerSample<double> a = rf.accelerometer(t);
+      a.specific_force += rf.feed.tr.attitude(t).rotation_matrix() * a_n;
+      est.push(a);
+      if (k % 2 == 0) est.push(rf.magnetometer(t));
+      est.step(SensorFeed::us(t));
+      if (k > 800) sum += std::pow(tilt_error(est.estimate().attitude, rf.feed.tr.attitude(t)), 2), ++n;
+    }
+    rms[on] = std::sqrt(sum / n);
+    EXPECT_EQ(est.estimate().attitude_realignments, 0u);
+  }
+  std::printf("  tilt RMS while shaken: %.3f deg low-passed, %.3f deg without\n", rms[1] / deg, rms[0] / deg);
+  EXPECT_LT(rms[1], 1.55 * deg);
+  EXPECT_GT(rms[0], 2 * rms[1]);
+}
+
 // Rest detection: still, the mean gyro rate of each rest window is the bias (plus the rate noise's
 // sigma_r / sqrt(0.5 s) = 2.2e-4 rad/s, inside sigma_zero_rate 0.02 deg/s = 3.5e-4 rad/s). The
 // oracle is the feed's own bias. Off, the heading's bias is left to the magnetometer, which

@@ -89,6 +89,7 @@ inline const std::vector<Field>& fields() {
       F("estimator", "field_strength_gain", real, estimator.field_strength_gain),
       F("estimator", "field_dip_gain", real, estimator.field_dip_gain),
       F("estimator", "disturbance_hold_us", time_us, estimator.disturbance_hold_us),
+      F("estimator", "tilt_lowpass_us", time_us, estimator.tilt_lowpass_us),
       F("estimator", "rest_detection", boolean, estimator.rest_detection),
       F("estimator", "rest_max_rate", real, estimator.rest.max_rate),
       F("estimator", "rest_max_specific_force_deviation", real, estimator.rest.max_specific_force_deviation),

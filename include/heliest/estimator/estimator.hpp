@@ -38,6 +38,7 @@
 #include "heliest/estimator/recovery_monitor.hpp"
 #include "heliest/estimator/sensor_health.hpp"
 #include "heliest/estimator/step_history.hpp"
+#include "heliest/estimator/tilt_lowpass.hpp"
 #include "heliest/estimator/vector_average.hpp"
 #include "heliest/translation/translation_filter.hpp"
 
@@ -131,6 +132,8 @@ class Estimator {
 
   /// The same and the recovery timers (the attitude has jumped or the windows change axes).
   void restart_tilt_windows();
+  /// The tilt low-pass's gyro frame is no longer the gyros' alone (a gap, a saturation, a restart).
+  void forget_gyro_frame();
 
   /// A completed window: its mean as the gravity direction, fused on the inclinometers' slot.
   void fuse_tilt(const typename VectorAverage<Scalar>::Window& w);
@@ -229,6 +232,11 @@ class Estimator {
   RestDetector<Scalar> rest_;
   Vec3 prev_tilt_mean_ = Vec3::Zero();  // the previous tilt window's mean, navigation axes
   bool have_prev_tilt_ = false;
+#ifndef HELIEST_NO_TILT_LOWPASS  // a flash-limited build's switch (estimator_config.hpp)
+  TiltLowpass<Scalar> tilt_lowpass_;     // config_.tilt_lowpass_us
+#endif
+  Vec3 prev_lowpass_mean_ = Vec3::Zero();  // the previous low-passed mean, navigation axes
+  bool have_prev_lowpass_ = false;
   Vec3 rest_sum_ = Vec3::Zero();  // the open rest window's rate integral (rad) and span (s)
   Scalar rest_span_ = Scalar(0);
   struct TiltVotes {  // the consistent, disagreeing tilt windows of the running disagreement

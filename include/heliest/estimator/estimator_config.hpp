@@ -95,6 +95,15 @@ struct EstimatorConfig {
   /// that decays with this time constant (disturbance_hold.hpp): in a disturbed stretch a sample
   /// that happens to look clean stays weighted down. 0: each sample's own alone.
   TimeUs disturbance_hold_us = 1000000;
+  /// Once aligned, each tilt window's mean (less the GPS-aided acceleration, when known) is
+  /// low-passed before it is fused, by two first-order stages of this time constant each, in the
+  /// frame the gyros alone carry from the alignment (never turned by an update, so the low-pass
+  /// does not remember the estimate's corrections): the vehicle's own accelerations of a bounded
+  /// velocity average out, gravity stays (tilt_lowpass.hpp). Fused instead of the window itself
+  /// where its sigma (the window's, the disturbance it lets through and the gyro frame's drift over
+  /// its lag) is the smaller. 0: each window as it is. A build that defines HELIEST_NO_TILT_LOWPASS
+  /// compiles it out (a Cortex-M4F's flash) and refuses a non-zero value (bad_noise).
+  TimeUs tilt_lowpass_us = 0;
   /// Rest detection (rest_detector.hpp): while the gyro and the specific force are quiet, the mean
   /// gyro rate over each rest window of rest.min_duration observes the gyro bias
   /// (AttitudeFilter::update_zero_rate with attitude.sigma_zero_rate). Off by default: a vehicle
@@ -149,9 +158,13 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
                   c.accelerometer_disturbance_gain < std::numeric_limits<Scalar>::infinity() &&
                   c.field_strength_gain < std::numeric_limits<Scalar>::infinity() &&
                   c.field_dip_gain < std::numeric_limits<Scalar>::infinity() && c.disturbance_hold_us >= 0 &&
+                  c.tilt_lowpass_us >= 0 &&
                   RestDetector<Scalar>::validate(c.rest) == Status::ok
 #ifdef HELIEST_NO_REST_DETECTION
                   && !c.rest_detection
+#endif
+#ifdef HELIEST_NO_TILT_LOWPASS
+                  && c.tilt_lowpass_us == 0
 #endif
       ;
   return ok ? Status::ok : Status::bad_noise;

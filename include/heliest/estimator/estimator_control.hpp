@@ -53,7 +53,7 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
                             config_.accelerometer_range_per_axis, config_.max_imu_gap_us);
   if (v.status == Status::out_of_order) return count(st, v.status, st.out_of_order);
   if (v.status == Status::rate_out_of_range || v.status == Status::specific_force_out_of_range)
-    return latch(flag_imu_saturated), count(st, v.status, st.saturated);  // lost: bridged by the next
+    return latch(flag_imu_saturated), forget_gyro_frame(), count(st, v.status, st.saturated);  // lost: bridged by the next
   if (v.status != Status::ok) return count(st, v.status, st.invalid);
   if (v.interval == ImuInterval::too_long) reinitialise(), latch(flag_imu_gap);
   if (mode_ == EstimatorMode::waiting_for_attitude) {
@@ -62,14 +62,22 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
     if (config_.tilt_from_imu) take_imu_tilt(s, v.dt, Matrix3<Scalar>::Identity());  // aligns the attitude
     return;
   }
-  const Matrix3<Scalar> C_before = attitude_.quaternion().body_to_nav();
+  const Quat q_before = attitude_.quaternion();
+  const Matrix3<Scalar> C_before = q_before.body_to_nav();
   if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
     const ImuSample<Scalar> b = imu_.bridge(v.missing);
     propagate(b.delta_theta, b.delta_velocity, b.rates, v.missing);
     ++estimate_.imu_gaps;
+    forget_gyro_frame();  // bridged, not measured
   }
   if (const Status ps = propagate(s.delta_theta, s.delta_velocity, s.rates, v.dt); ps != Status::ok)
     return count(st, ps, st.invalid);
+  // The gyros' own frame turns as the propagation turned the attitude (tilt_lowpass.hpp).
+#ifndef HELIEST_NO_TILT_LOWPASS
+  if (config_.tilt_lowpass_us > 0)
+    tilt_lowpass_.propagate(q_before, attitude_.quaternion(),
+                            (s.rates ? Vec3(s.delta_theta * v.dt) : s.delta_theta).norm(), v.dt);
+#endif
   imu_.accept(s, v.dt, config_.imu_period_us, config_.max_imu_gap_us);
   const bool pos = translation_.initialised();
   const Vec3 zero = Vec3::Zero();

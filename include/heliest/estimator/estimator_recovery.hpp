@@ -51,12 +51,20 @@ template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::forget_tilt_windows() {
   tilt_average_.reset();
   tilt_votes_ = {};
-  have_prev_tilt_ = false;
+  have_prev_tilt_ = have_prev_lowpass_ = false;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::forget_gyro_frame() {
+#ifndef HELIEST_NO_TILT_LOWPASS
+  tilt_lowpass_.reset();
+#endif
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::restart_tilt_windows() {
   forget_tilt_windows();
+  forget_gyro_frame();  // (a heading alignment keeps it: the gyros' frame has not turned)
   tilt_timer_.reset(), heading_timer_.reset();
 }
 

@@ -86,29 +86,51 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   // window's time, q_at. The attitude error over a window is common to its samples: the update's
   // Jacobian is the one of a single sample at that time.
   const bool nav = mode_ != EstimatorMode::waiting_for_attitude;
-  const Quat q_at = nav ? attitude_record(w.time_us) : Quat();
-  const Vec3 f = nav ? Vec3(q_at.rotation_matrix() * w.mean) : w.mean;
-  if (!(f.norm() >= config_.attitude.min_specific_force)) return count(st, Status::degenerate_vector, st.invalid);
-  last_f_ = f, last_f_us_ = w.time_us, have_f_ = true;
   // The vehicle's own acceleration, from the GPS-aided velocity's change between fixes (not the
   // translational filter's nominal acceleration: that is this accelerometer rotated by the attitude
   // under test, and would predict the measurement whatever the attitude).
   const bool recent = have_gps_acceleration_ && w.time_us - gps_acceleration_us_ <= TimeUs(3000000);
   const Vec3 a_nav = recent ? gps_acceleration_ : Vec3::Zero();
   const Vec3 f_pred = a_nav - Vec3(Scalar(0), Scalar(0), Scalar(g0));
+  const Quat q_at = nav ? attitude_record(w.time_us) : Quat();
   const Scalar sigma0 = config_.sigma_accelerometer_tilt > Scalar(0) ? config_.sigma_accelerometer_tilt
                                                                       : config_.attitude.sigma_gravity;
   // Weighted by the acceleration the filter does not know of: the norm's departure from the
   // prediction, and the change from the previous window's mean (both in navigation axes, so
   // turning does not count; / sqrt(2), the error of one mean if the two are independent: a tap, a
-  // translation, vibration the window does not average out). What stands out of sigma0 is held
-  // and charged to the next windows as a shared error (disturbance_hold.hpp).
-  const Scalar change = nav && have_prev_tilt_ ? (w.mean - prev_tilt_mean_).norm() / std::sqrt(Scalar(2)) : Scalar(0);
-  if (nav) prev_tilt_mean_ = w.mean, have_prev_tilt_ = true;
-  const Scalar own = std::hypot(excess(gravity_sigma(sigma0, f, f_pred, config_.accelerometer_disturbance_gain), sigma0),
-                                change / f.norm());
+  // translation, vibration the window does not average out).
+  const auto disturbance = [&](const Vec3& mean_nav, const Vec3& f, Vec3& prev, bool& have_prev) {
+    const Scalar change = nav && have_prev ? (mean_nav - prev).norm() / std::sqrt(Scalar(2)) : Scalar(0);
+    if (nav) prev = mean_nav, have_prev = true;
+    return std::hypot(excess(gravity_sigma(sigma0, f, f_pred, config_.accelerometer_disturbance_gain), sigma0),
+                      change / f.norm());
+  };
+  Vec3 mean = w.mean, f = nav ? Vec3(q_at.rotation_matrix() * mean) : mean;
+  if (!(f.norm() >= config_.attitude.min_specific_force)) return count(st, Status::degenerate_vector, st.invalid);
+  // What stands out of sigma0 is held and charged to the next windows as a shared error
+  // (disturbance_hold.hpp).
+  const Scalar own = disturbance(mean, f, prev_tilt_mean_, have_prev_tilt_);
   accel_hold_.observe(w.time_us, disturbance_beyond(own, sigma0), config_.disturbance_hold_us);
-  const Scalar sigma = std::hypot(sigma0, std::max(own, accel_hold_.inflated(config_.disturbance_hold_us)));
+  Scalar sigma = std::hypot(sigma0, std::max(own, accel_hold_.inflated(config_.disturbance_hold_us)));
+  // The low-passed window instead where it is the better measurement: its disturbance, that of the
+  // accelerations the low-pass let through, and the gyros' frame's drift over its lag.
+  // The vehicle's acceleration when known (a_nav) is taken out before and put back after.
+#ifndef HELIEST_NO_TILT_LOWPASS
+  if (nav && config_.tilt_lowpass_us > 0) {
+    const Quat q = attitude_.quaternion();
+    const Vec3 mean_lp = tilt_lowpass_.filter(Vec3(w.mean - a_nav), q, w.time_us, config_.tilt_lowpass_us) + a_nav;
+    const Vec3 f_lp = q_at.rotation_matrix() * mean_lp;
+    if (f_lp.norm() >= config_.attitude.min_specific_force) {
+      const auto& ac = config_.attitude;
+      const Scalar drift = tilt_lowpass_.lag_sigma(ac.sigma_gyro_scale, ac.sigma_r,
+                                                   attitude_.covariance().template bottomRightCorner<3, 3>().trace() / Scalar(3));
+      const Scalar sigma_lp =
+          std::hypot(std::hypot(sigma0, disturbance(mean_lp, f_lp, prev_lowpass_mean_, have_prev_lowpass_)), drift);
+      if (sigma_lp < sigma) mean = mean_lp, f = f_lp, sigma = sigma_lp;
+    }
+  }
+#endif
+  last_f_ = f, last_f_us_ = w.time_us, have_f_ = true;
   apply_attitude_sensor(
       Sensor::inclinometer, w.time_us, f, [&] { alignment_.gravity(f, w.time_us); },
       [&](auto& filter, const Quat& q) { return filter.update_gravity_at(q, f, a_nav, sigma); });
@@ -118,7 +140,7 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   if (!tilt_timer_.running()) tilt_votes_ = {};
   const bool consistent = gravity_consistent(w.time_us, f);
   const bool due = outvoted(tilt_timer_, Sensor::inclinometer, w.time_us, consistent);
-  if (consistent && st.last == Status::rejected_by_gate) tilt_votes_.sum_nav += w.mean, ++tilt_votes_.count;
+  if (consistent && st.last == Status::rejected_by_gate) tilt_votes_.sum_nav += mean, ++tilt_votes_.count;
   if (!due || tilt_votes_.count == 0) return;
   const Vec3 mean_nav = tilt_votes_.sum_nav / Scalar(tilt_votes_.count);
   const Scalar off = std::atan2(mean_nav.cross(f_pred).norm(), mean_nav.dot(f_pred));
