@@ -18,6 +18,7 @@
 #include "can/message_source.hpp"
 #include "can/sensor_csv.hpp"
 #include "heliest/common/constants.hpp"
+#include "support/text.hpp"
 
 namespace {
 
@@ -163,6 +164,53 @@ TEST(SimRawCapture, RawVectorsGiveBackTheAnglesOfTheSameRun) {
   EXPECT_NE(err.find(want), std::string::npos) << err;
   EXPECT_NE(err.find("GPS fixes with accuracy " + std::to_string(gps.size()) + ","), std::string::npos) << err;
   std::system(("rm -f " + kDir + "*").c_str());
+}
+
+// The paper's scenario (a 200 s hover from trim, then the step of section 5) with the raw vector
+// updates in the inclinometers' and the compass's place: the capture's accelerometer and
+// magnetometer through heliest-run with the library's defaults, aligning itself from them. The
+// oracle is the simulator's truth, read back from its own CSV; the goal is the paper's, attitude
+// under 0.1 deg RMS per axis, over the report's window (t >= 100 s).
+TEST(SimRawCapture, ThePapersScenarioKeepsItsAccuracyThroughTheRawVectors) {
+  const std::string cap = kDir + "paper_raw.log", truth = kDir + "paper_truth.csv", est = kDir + "paper_est.csv";
+  ASSERT_EQ(run(kSim + " --duration 204.5 --step-start 200 --seed 1 --capture-raw --capture " + cap + " --out " + truth), 0);
+  ASSERT_EQ(run(kRun + " --log " + cap + " --out " + est), 0);
+  std::map<long, std::vector<double>> truth_at;  // ms -> phi, theta, psi
+  {
+    std::ifstream in(truth);
+    std::string line;
+    std::getline(in, line);
+    const auto head = heliest::test::split_fields(line);
+    ASSERT_EQ(head.at(7), "phi[rad]");
+    ASSERT_EQ(head.at(9), "psi[rad]");
+    while (std::getline(in, line)) {
+      const auto f = heliest::test::split_fields(line);
+      truth_at[std::lround(std::stod(f.at(0)) * 1000)] = {std::stod(f.at(7)), std::stod(f.at(8)), std::stod(f.at(9))};
+    }
+  }
+  double sum[3] = {0, 0, 0};
+  long n = 0;
+  std::ifstream in(est);
+  std::string line;
+  std::getline(in, line);
+  const auto head = heliest::test::split_fields(line);
+  ASSERT_EQ(head.at(2), "phi[rad]");
+  ASSERT_EQ(head.at(4), "psi[rad]");
+  while (std::getline(in, line)) {
+    const auto f = heliest::test::split_fields(line);
+    const double t = std::stod(f.at(0));
+    const auto it = truth_at.find(std::lround(t * 1000));
+    if (t < 100.0 || it == truth_at.end()) continue;
+    for (int i = 0; i < 3; ++i) sum[i] += std::pow(angle_diff(std::stod(f.at(2 + i)), it->second[i]), 2);
+    ++n;
+  }
+  ASSERT_GT(n, 9000);  // 104.5 s of 100 Hz estimates
+  const char* axis[] = {"phi", "theta", "psi"};
+  for (int i = 0; i < 3; ++i) {
+    const double rms = std::sqrt(sum[i] / n) / deg;
+    std::printf("  %s RMS %.4f deg over %ld estimates\n", axis[i], rms, n);
+    EXPECT_LT(rms, 0.1) << axis[i];
+  }
 }
 
 }  // namespace
