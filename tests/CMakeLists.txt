@@ -32,15 +32,6 @@ if(HELIEST_TEST_PCH)
                             <Eigen/Cholesky> <Eigen/LU>)
 endif()
 
-# The precompiled header for test TARGET, unless it is a no-allocation test (whose allocation check
-# must come before Eigen's headers).
-function(heliest_test_use_pch target)
-  get_target_property(no_alloc ${target} HELIEST_NO_ALLOC)
-  if(NOT no_alloc)
-    target_precompile_headers(${target} REUSE_FROM heliest_test_pch)
-  endif()
-endfunction()
-
 # heliest_add_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS ...] [RELEASE_ONLY])
 # One gtest executable, its tests discovered into ctest.
 # RELEASE_ONLY: not built in the sanitizer build (HELIEST_SANITIZE). For the suites of closed-form
@@ -59,9 +50,7 @@ function(heliest_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE ${HELIEST_TEST_OPT})
   if(HELIEST_TEST_PCH)
-    # Decided at the end of the directory: heliest_no_alloc_test() may yet mark the target.
-    # (EVAL: a deferred call's arguments are expanded when it runs, so the name goes in now.)
-    cmake_language(EVAL CODE "cmake_language(DEFER CALL heliest_test_use_pch [[${name}]])")
+    target_precompile_headers(${name} REUSE_FROM heliest_test_pch)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()

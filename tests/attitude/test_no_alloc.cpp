@@ -1,6 +1,5 @@
-// Propagation and every update with the heap watched: the counting operator new and Eigen's own
-// allocator counted through its runtime heap check (support/alloc_counter.hpp; counted in Release
-// builds too, where NDEBUG would otherwise compile Eigen's check out).
+// Propagation and every update with the heap watched: the counting operator new and the counting C
+// allocator, which Eigen's allocator calls (support/alloc_counter.hpp; in every build type).
 
 #include <gtest/gtest.h>
 
@@ -38,12 +37,12 @@ AllocationCount::Result allocations_in_filter_loop() {
 TEST(NoAllocation, AttitudeFilterDouble) {
   const auto r = allocations_in_filter_loop<double>();
   EXPECT_EQ(r.news, 0);
-  EXPECT_EQ(r.eigen, 0);
+  EXPECT_EQ(r.heap, 0);
 }
 TEST(NoAllocation, AttitudeFilterFloat) {
   const auto r = allocations_in_filter_loop<float>();
   EXPECT_EQ(r.news, 0);
-  EXPECT_EQ(r.eigen, 0);
+  EXPECT_EQ(r.heap, 0);
 }
 
 // The oracle's own sanity, in this build type: a new and an Eigen dynamic matrix are both seen.
@@ -59,7 +58,7 @@ TEST(NoAllocation, TheCountersWork) {
   }
   const auto r = count.result();
   EXPECT_EQ(r.news, 1);
-  EXPECT_GE(r.eigen, 1);
+  EXPECT_GE(r.heap, 1);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // 100 000 Estimator steps with every kind of sample and the heap watched: the counting operator new
-// and Eigen's own allocator counted through its runtime heap check (support/alloc_counter.hpp;
-// counted in Release builds too, where NDEBUG would otherwise compile Eigen's check out).
+// and the counting C allocator, which Eigen's allocator calls (support/alloc_counter.hpp; in every
+// build type).
 
 #include <gtest/gtest.h>
 
@@ -58,7 +58,7 @@ void run() {
   }
   const auto r = count.result();
   EXPECT_EQ(r.news, 0) << "operator new called";
-  EXPECT_EQ(r.eigen, 0) << "Eigen heap allocation";
+  EXPECT_EQ(r.heap, 0) << "heap request (malloc: Eigen's allocator)";
   EXPECT_EQ(est->estimate().imu.received, 100000u);
   if (raw) {
     EXPECT_GT(est->estimate().inclinometer.fused + est->estimate().compass.fused, 0u);

@@ -1,32 +1,29 @@
 #pragma once
 // The no-allocation check: counts every heap allocation a piece of code makes, in every build type.
 //
-// Two ways onto the heap are watched:
-//  - the global operator new and new[] (replaced, counting, in alloc_counter.cpp);
-//  - Eigen's own allocator (aligned_malloc and friends call malloc, not new). Eigen reports those
-//    through eigen_assert when EIGEN_RUNTIME_NO_MALLOC is defined and malloc is disallowed, but
-//    NDEBUG (every Release build) compiles eigen_assert out. eigen_malloc_check.hpp, force-included
-//    first in every source of a no-allocation executable (heliest_no_alloc_test() in
-//    tests/support/CMakeLists.txt), defines EIGEN_RUNTIME_NO_MALLOC and an eigen_assert whose heap
-//    check counts.
+// Two counts (alloc_counter.cpp, linked by heliest_no_alloc_test() in tests/support/CMakeLists.txt):
+//  - calls of the global operator new and new[] (replaced, counting), anywhere;
+//  - heap requests of the C allocator (malloc, calloc, realloc and the aligned ones, replaced,
+//    counting, forwarding to glibc's) made on this thread while an AllocationWindow is open. Eigen's
+//    allocator and operator new both end there; nothing in the code under test is compiled
+//    differently for the check.
 //
 // Usage: `const AllocationCount count; { const AllocationWindow no_heap; ...code... }` then
-// `EXPECT_EQ(count.result().total(), 0)`: the window makes Eigen's allocator count as well.
-
-#include "support/eigen_malloc_check.hpp"
+// `EXPECT_EQ(count.result().total(), 0)`.
 
 namespace heliest::test {
 
 /// Calls of the global operator new / new[] since the program started.
 long operator_new_calls() noexcept;
-/// Eigen heap requests made while malloc was disallowed (an AllocationWindow), since the start.
-long eigen_assert_failures() noexcept;
+/// C-allocator requests made inside AllocationWindows, since the start.
+long heap_requests_in_windows() noexcept;
+void open_allocation_window(bool open) noexcept;
 
-/// Forbids Eigen's allocator while alive (its requests then count as eigen_assert failures).
+/// While alive, this thread's heap requests count.
 class AllocationWindow {
  public:
-  AllocationWindow() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~AllocationWindow() { Eigen::internal::set_is_malloc_allowed(true); }
+  AllocationWindow() { open_allocation_window(true); }
+  ~AllocationWindow() { open_allocation_window(false); }
   AllocationWindow(const AllocationWindow&) = delete;
   AllocationWindow& operator=(const AllocationWindow&) = delete;
 };
@@ -35,15 +32,15 @@ class AllocationWindow {
 class AllocationCount {
  public:
   struct Result {
-    long news;   ///< operator new / new[] calls
-    long eigen;  ///< Eigen heap requests made inside an AllocationWindow
-    long total() const { return news + eigen; }
+    long news;  ///< operator new / new[] calls
+    long heap;  ///< heap requests made inside an AllocationWindow (Eigen's among them)
+    long total() const { return news + heap; }
   };
-  AllocationCount() : news_(operator_new_calls()), eigen_(eigen_assert_failures()) {}
-  Result result() const { return {operator_new_calls() - news_, eigen_assert_failures() - eigen_}; }
+  AllocationCount() : news_(operator_new_calls()), heap_(heap_requests_in_windows()) {}
+  Result result() const { return {operator_new_calls() - news_, heap_requests_in_windows() - heap_}; }
 
  private:
-  long news_, eigen_;
+  long news_, heap_;
 };
 
 }  // namespace heliest::test

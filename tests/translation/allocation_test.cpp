@@ -1,7 +1,6 @@
 // No heap: propagate and update many times, in both modes and both scalars, with every global
-// operator new counted and Eigen's own allocator (which calls malloc, not new) counted through its
-// runtime heap check (support/alloc_counter.hpp; counted in Release builds too, where NDEBUG would
-// otherwise compile Eigen's check out).
+// operator new and every C-allocator request (Eigen's allocator calls malloc, not new) counted
+// (support/alloc_counter.hpp; in every build type).
 
 #include <gtest/gtest.h>
 
@@ -42,7 +41,7 @@ TYPED_TEST(Allocation, NoneOverManyPropagationsAndUpdates) {
     }
     const auto r = count.result();
     EXPECT_EQ(r.news, 0) << "operator new called";
-    EXPECT_EQ(r.eigen, 0) << "Eigen heap allocation";
+    EXPECT_EQ(r.heap, 0) << "heap request (malloc: Eigen's allocator)";
     EXPECT_EQ(f.counters().propagations, 100000u);
     EXPECT_EQ(accepted, 1000);
   }
@@ -60,7 +59,7 @@ TEST(AllocationCheck, TheCountersWork) {
   int* volatile p = new int(3);  // volatile: the allocation may not be elided
   delete p;
   const auto r = count.result();
-  EXPECT_GE(r.eigen, 1);
+  EXPECT_GE(r.heap, 1);
   EXPECT_EQ(r.news, 1);
 }
 
