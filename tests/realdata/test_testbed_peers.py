@@ -40,6 +40,36 @@ class PeersAtRest(unittest.TestCase):
             self.assertLess(float(np.max(total)), 0.5, name)
 
 
+class RealDataPeers(unittest.TestCase):
+    def test_the_real_logs_peer_comparison_measures_what_the_test_bed_does(self):
+        # real_data.peers_agreement (Euler angles, time matching, rotation_angle) against the test
+        # bed's own metric (testbed.error_angles on the quaternions) for the same runs, with the
+        # truth as the reference: two paths to one number.
+        from heliest_tools import frames, real_data
+
+        out = common.scratch("testbed-realdata-peers")
+        generate(out, ["slow_rotation"], 4)
+        truth = testbed.read_truth(os.path.join(out, "slow_rotation.truth.csv"))
+        csv = os.path.join(out, "slow_rotation.csv")
+        imu, mag = testbed.read_trial(csv)
+        decl = testbed.declination_from_config(os.path.join(common.SOURCE, "configs", "testbed.toml"))
+        roll, pitch, yaw = frames.euler_zyx(truth["q"])
+        nan = np.full(len(roll), np.nan)
+        ref = {"time_us": truth["time_us"], "roll_rad": roll, "pitch_rad": pitch, "yaw_rad": yaw,
+               "north_m": nan, "east_m": nan, "down_m": nan}
+        t_from = float(truth["time_us"][0]) * 1e-6 + 2.0
+        got = real_data.peers_agreement(csv, ref, decl, t_from)
+        self.assertEqual(set(got), set(real_data.PEERS))
+        late = truth["time_us"] * 1e-6 >= t_from
+        runs = {"VQF": testbed.run_vqf(imu, mag, decl), "Fusion": testbed.run_fusion(imu, mag, decl),
+                "Madgwick": testbed.run_madgwick(imu, mag, decl, real_data.PEER_MADGWICK_GAIN)}
+        for name, q in runs.items():
+            total = np.degrees(testbed.error_angles(q[late], truth["q"][late])[0])
+            expect = float(np.sqrt(np.mean(total ** 2)))
+            self.assertEqual(got[name]["attitude_samples"], int(late.sum()), name)
+            self.assertAlmostEqual(got[name]["attitude_deg"]["rms"], expect, delta=1e-6 + 1e-6 * expect, msg=name)
+
+
 class ShortComparison(unittest.TestCase):
     def test_one_short_trial_gives_finite_metrics_for_every_filter(self):
         out = common.scratch("testbed-short")

@@ -16,7 +16,7 @@ import tempfile
 
 import numpy as np
 
-from heliest_tools.real_data import run_log
+from heliest_tools.real_data import PEER_MADGWICK_GAIN, PEERS, run_log
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The goals of issue 12, stated for the calm logs and the SITL log with the MEMS preset.
@@ -192,6 +192,22 @@ def write_report(path, results, commit, preset):
           f"{fmt(a['tilt_deg']['rms'])} | {fmt(a['heading_deg']['rms'])} | "
           f"{triple(a.get('horizontal_m'))} | {triple(a.get('vertical_m'))} | "
           f"{c.get('attitude_resets', '-')}/{c.get('translation_resets', '-')}/{c.get('reinitialisations', '-')} |")
+    w("")
+    w("heliest beside the published orientation filters of issue 13 on the same IMU and magnetometer samples, "
+      "against the same reference and over the same span (from heliest's alignment): VQF "
+      f"and Fusion with their defaults, Madgwick with gain {PEER_MADGWICK_GAIN} (the best of its grid on the "
+      "simulated test bed, [results.md](results.md)); attitude / tilt / heading RMS [deg]:")
+    w("")
+    w("| log | " + " | ".join(("heliest",) + PEERS) + " |")
+    w("|---|" + "---|" * (1 + len(PEERS)))
+    for r in results:
+        if "error" in r or "peers" not in r or not r["peers"]:
+            continue
+
+        def cell(a):
+            return f"{fmt(a['attitude_deg']['rms'])} / {fmt(a['tilt_deg']['rms'])} / {fmt(a['heading_deg']['rms'])}"
+
+        w(f"| `{r['log']}` | {cell(r['vs_reference'])} | " + " | ".join(cell(r["peers"][p]) for p in PEERS) + " |")
     gt = [r for r in results if "vs_groundtruth" in r]
     if gt:
         w("")

@@ -241,12 +241,47 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
     res["counts"] = parse_summary(run.stderr)
     est = read_estimate(stem + ".estimate.csv")
     res["vs_reference"] = agreement(est, ref)
+    aligned = est[ESTIMATE_TIME][est["mode"] != MODE_WAITING_FOR_ATTITUDE]
+    if len(aligned):
+        res["peers"] = peers_agreement(stem + ".csv", ref, math.radians(decl), float(aligned[0]))
     gt = stem + ".groundtruth.csv"
     if os.path.exists(gt):
         truth = read_reference_csv(gt)[0]
         res["vs_groundtruth"] = agreement(est, truth)
         res["px4_vs_groundtruth"] = agreement(reference_as_estimate(ref), truth)
     return res
+
+
+# The peers of issue 13 on the same samples: VQF and Fusion with their defaults, Madgwick with the
+# gain its grid chose on the simulated test bed (docs/results.md, "Test bed"), none of them tuned
+# against these logs' references.
+PEERS = ("VQF", "Madgwick", "Fusion")
+PEER_MADGWICK_GAIN = 0.05
+
+
+def peers_agreement(csv_path, ref, declination_rad, t_from):
+    """{peer: agreement(...)} of the published orientation filters run on the log's own IMU and
+    magnetometer samples (testbed.py's runners: body to NED, true north), judged from t_from (s: when
+    heliest had aligned, so that all are judged over the same span); {} without magnetometer samples."""
+    from heliest_tools import frames, testbed
+
+    imu, mag = testbed.read_trial(csv_path)
+    if len(imu["dt"]) == 0 or len(mag["time_us"]) == 0:
+        return {}
+    t = np.asarray(imu["time_us"], dtype=float) * 1e-6
+    mode = np.where(t >= t_from, MODE_WAITING_FOR_POSITION, MODE_WAITING_FOR_ATTITUDE)
+    runs = {"VQF": lambda: testbed.run_vqf(imu, mag, declination_rad),
+            "Madgwick": lambda: testbed.run_madgwick(imu, mag, declination_rad, PEER_MADGWICK_GAIN),
+            "Fusion": lambda: testbed.run_fusion(imu, mag, declination_rad)}
+    out = {}
+    for name in PEERS:
+        roll, pitch, yaw = frames.euler_zyx(runs[name]())
+        est = {ESTIMATE_TIME: t, "phi[rad]": roll, "theta[rad]": pitch, "psi[rad]": yaw, "mode": mode,
+               "north[m]": np.full(len(t), np.nan), "east[m]": np.full(len(t), np.nan), "down[m]": np.full(len(t), np.nan)}
+        a = agreement(est, ref)
+        a.pop("series", None)
+        out[name] = a
+    return out
 
 
 def reference_as_estimate(ref):
