@@ -1,13 +1,14 @@
 // adaptive_noise.hpp against geometric oracles, float and double:
 //  - Monte Carlo over random disturbance directions of a given size: the tilt of the apparent
-//    vertical never exceeds asin(|d| / g), comes within 1 % of it, and gravity_sigma with gain 1
-//    (sigma0 = 0) is the sine of that largest tilt for a disturbance along the vertical (where the
+//    vertical never exceeds asin(|d| / g), comes within 1 % of it, and gravity_disturbance with
+//    gain 1 is the sine of that largest tilt for a disturbance along the vertical (where the
 //    norm shows all of |d|); with gain sqrt(2) its mean square matches the tilt's for isotropic
 //    disturbances (the documented calibration);
 //  - a perpendicular disturbance tilts by atan(|d| / g) while the norm barely changes (why the
 //    formula is a weight, not a bound);
 //  - magnetic_dip against fields built by hand with a known dip, at random attitudes and pitch 90;
-//  - field_sigma against its terms computed from a field scaled and turned in its vertical plane.
+//  - field_sigma and field_disturbance against their terms computed from a field scaled and turned
+//    in its vertical plane.
 
 #include <gtest/gtest.h>
 
@@ -56,7 +57,7 @@ TYPED_TEST(AdaptiveNoise, GravitySigmaAgainstTheTiltOfRandomDisturbances) {
       const double tilt = angle_between(f_nav + d, f_nav);
       worst = std::max(worst, tilt);
       EXPECT_LE(tilt, bound + 1e-12);
-      const double s = double(gravity_sigma<S>(S(0), f_body.cast<S>(), f_nav.cast<S>(), S(std::sqrt(2.0))));
+      const double s = double(gravity_disturbance<S>(f_body.cast<S>(), f_nav.cast<S>(), S(std::sqrt(2.0))));
       EXPECT_LE(s, std::sqrt(2.0) * d_size / g0 + 1e-5);  // the norm sees at most |d|
       tilt2 += tilt * tilt / n;
       term2 += s * s / n;
@@ -64,7 +65,7 @@ TYPED_TEST(AdaptiveNoise, GravitySigmaAgainstTheTiltOfRandomDisturbances) {
     EXPECT_GT(worst, 0.99 * bound) << "the bound is reached by some direction";
     // Gain 1, sigma0 0, a disturbance along the vertical: the sine of the largest tilt of its size.
     const Eigen::Vector3d along = f_nav * (1 + d_size / g0);
-    EXPECT_NEAR(double(gravity_sigma<S>(S(0), along.cast<S>(), f_nav.cast<S>(), S(1))), std::sin(bound), 1e-6);
+    EXPECT_NEAR(double(gravity_disturbance<S>(along.cast<S>(), f_nav.cast<S>(), S(1))), std::sin(bound), 1e-6);
     // Gain sqrt(2): calibrated in the mean square for small isotropic disturbances (first order).
     std::printf("|d| = %.2f g: max tilt %.4f rad (bound %.4f), RMS tilt %.4f, RMS sigma(gain sqrt 2) %.4f\n",
                 d_size / g0, worst, bound, std::sqrt(tilt2), std::sqrt(term2));
@@ -79,7 +80,7 @@ TYPED_TEST(AdaptiveNoise, APerpendicularDisturbanceTiltsWithoutShowingInTheNorm)
   const Eigen::Vector3d f_nav(0, 0, -g0), d(2.0, 0, 0);  // a steady turn's centripetal acceleration
   const double tilt = angle_between(f_nav + d, f_nav);
   EXPECT_NEAR(tilt, std::atan(2.0 / g0), 1e-12);
-  const double s = double(gravity_sigma<S>(S(0), Vector3<S>((f_nav + d).cast<S>()), f_nav.cast<S>(), S(1)));
+  const double s = double(gravity_disturbance<S>(Vector3<S>((f_nav + d).cast<S>()), f_nav.cast<S>(), S(1)));
   // The norm changes by |d|^2 / (2 g) only: the sigma it gives is far below the tilt.
   EXPECT_NEAR(s, ((f_nav + d).norm() - g0) / g0, is_float<S> ? 1e-6 : 1e-12);
   EXPECT_LT(s, 0.2 * tilt);
@@ -94,6 +95,8 @@ TYPED_TEST(AdaptiveNoise, GravitySigmaCombinesInQuadratureAndHandlesDegenerateIn
   EXPECT_EQ(gravity_sigma<S>(S(0.03), f_nav, f_nav, S(1)), S(0.03));  // no disturbance: sigma0
   EXPECT_EQ(gravity_sigma<S>(S(0.03), f_body, Vector3<S>::Zero(), S(1)), std::numeric_limits<S>::infinity());
   EXPECT_TRUE(std::isnan(gravity_sigma<S>(S(0.03), f_body, Vector3<S>(std::numeric_limits<S>::quiet_NaN(), S(0), S(0)), S(1))));
+  EXPECT_EQ(gravity_disturbance<S>(f_body, Vector3<S>::Zero(), S(1)), std::numeric_limits<S>::infinity());
+  EXPECT_TRUE(std::isnan(gravity_disturbance<S>(f_body, Vector3<S>(std::numeric_limits<S>::quiet_NaN(), S(0), S(0)), S(1))));
 }
 
 TYPED_TEST(AdaptiveNoise, DipOfAHandBuiltFieldAtEveryAttitude) {
@@ -140,6 +143,9 @@ TYPED_TEST(AdaptiveNoise, FieldSigmaFromAFieldScaledAndTurnedInItsVerticalPlane)
       EXPECT_NEAR(double(field_sigma<S>(S(s0), m_body.cast<S>(), q, m_ref.cast<S>(), S(gs), S(gd))), expected,
                   is_float<S> ? 2e-5 : 1e-10)
           << scale << " " << turn_deg;
+      // The disturbance alone: the same terms without sigma0.
+      EXPECT_NEAR(double(field_disturbance<S>(m_body.cast<S>(), q, m_ref.cast<S>(), S(gs), S(gd))),
+                  std::hypot(gs * (scale - 1), gd * (dip_dist - dip)), is_float<S> ? 2e-5 : 1e-10);
     }
   }
   EXPECT_EQ(field_sigma<S>(S(0.04), Vector3<S>(S(1), S(0), S(0)), Quaternion<S>(), Vector3<S>::Zero(), S(1), S(1)),

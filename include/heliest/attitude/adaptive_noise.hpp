@@ -36,15 +36,21 @@
 
 namespace heliest {
 
-/// The accelerometer direction sigma (rad) inflated by the measured non-gravitational
-/// acceleration (see above). f_body: measured specific force, body axes; f_nav_pred: the predicted
-/// one (any frame: only its norm is used), same unit.
+/// The tilt (rad) a disturbance of the measured size can cause (see above): gain d / |f_n|, the
+/// part the accelerometer's direction sigma is inflated by. f_body: measured specific force, body
+/// axes; f_nav_pred: the predicted one (any frame: only its norm is used), same unit.
 template <typename Scalar>
-Scalar gravity_sigma(Scalar sigma0, const Vector3<Scalar>& f_body, const Vector3<Scalar>& f_nav_pred, Scalar gain) {
+Scalar gravity_disturbance(const Vector3<Scalar>& f_body, const Vector3<Scalar>& f_nav_pred, Scalar gain) {
   const Scalar n_pred = f_nav_pred.norm();
   if (!(n_pred > Scalar(0))) return std::isnan(n_pred) ? n_pred : std::numeric_limits<Scalar>::infinity();
-  const Scalar d = std::fabs(f_body.norm() - n_pred);
-  return std::hypot(sigma0, gain * d / n_pred);
+  return gain * std::fabs(f_body.norm() - n_pred) / n_pred;
+}
+
+/// The accelerometer direction sigma (rad) inflated by the measured non-gravitational
+/// acceleration: hypot(sigma0, gravity_disturbance).
+template <typename Scalar>
+Scalar gravity_sigma(Scalar sigma0, const Vector3<Scalar>& f_body, const Vector3<Scalar>& f_nav_pred, Scalar gain) {
+  return std::hypot(sigma0, gravity_disturbance(f_body, f_nav_pred, gain));
 }
 
 /// The dip (rad, in [-pi/2, pi/2], positive down) of a field vector given in nav axes (NED).
@@ -60,17 +66,24 @@ Scalar magnetic_dip(const Quaternion<Scalar>& q, const Vector3<Scalar>& m_body) 
   return dip_of<Scalar>(q.body_to_nav() * m_body);
 }
 
-/// The magnetometer direction sigma (rad) inflated by the field's departure from the reference in
-/// strength and dip (see above). m_body: measured field, body axes; m_nav_ref: reference, NED,
-/// same unit.
+/// The field's departure from the reference (rad) in strength and dip (see above), the part the
+/// magnetometer's direction sigma is inflated by. m_body: measured field, body axes; m_nav_ref:
+/// reference, NED, same unit.
 template <typename Scalar>
-Scalar field_sigma(Scalar sigma0, const Vector3<Scalar>& m_body, const Quaternion<Scalar>& q,
-                   const Vector3<Scalar>& m_nav_ref, Scalar gain_strength, Scalar gain_dip) {
+Scalar field_disturbance(const Vector3<Scalar>& m_body, const Quaternion<Scalar>& q, const Vector3<Scalar>& m_nav_ref,
+                         Scalar gain_strength, Scalar gain_dip) {
   const Scalar n_ref = m_nav_ref.norm();
   if (!(n_ref > Scalar(0))) return std::isnan(n_ref) ? n_ref : std::numeric_limits<Scalar>::infinity();
   const Scalar strength = gain_strength * (m_body.norm() / n_ref - Scalar(1));
   const Scalar dip = gain_dip * (magnetic_dip(q, m_body) - dip_of(m_nav_ref));
-  return std::sqrt(sigma0 * sigma0 + strength * strength + dip * dip);
+  return std::hypot(strength, dip);
+}
+
+/// The magnetometer direction sigma (rad): hypot(sigma0, field_disturbance).
+template <typename Scalar>
+Scalar field_sigma(Scalar sigma0, const Vector3<Scalar>& m_body, const Quaternion<Scalar>& q,
+                   const Vector3<Scalar>& m_nav_ref, Scalar gain_strength, Scalar gain_dip) {
+  return std::hypot(sigma0, field_disturbance(m_body, q, m_nav_ref, gain_strength, gain_dip));
 }
 
 }  // namespace heliest

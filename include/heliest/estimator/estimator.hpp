@@ -119,8 +119,8 @@ class Estimator {
   /// turned into navigation axes by C_bn (the identity while aligning: the windows are in body axes).
   void take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt, const Matrix3<Scalar>& C_bn);
 
-  /// The part of sigma above sigma0 (rad): sqrt(sigma^2 - sigma0^2), 0 when not above.
-  static Scalar excess(Scalar sigma, Scalar sigma0);
+  /// A disturbance angle, NaN (no information) read as none.
+  static Scalar known(Scalar x);
 
   /// rest_detection: one IMU sample into the rest detector; each rest window's mean rate is a
   /// zero-rate update of the gyro bias.

@@ -23,8 +23,8 @@
 namespace heliest {
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-Scalar Estimator<Scalar, I, A, H>::excess(Scalar sigma, Scalar sigma0) {
-  return sigma > sigma0 ? std::sqrt((sigma - sigma0) * (sigma + sigma0)) : Scalar(0);  // NaN: 0
+Scalar Estimator<Scalar, I, A, H>::known(Scalar x) {
+  return x == x ? x : Scalar(0);
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -102,8 +102,7 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   const auto disturbance = [&](const Vec3& mean_nav, const Vec3& f, Vec3& prev, bool& have_prev) {
     const Scalar change = nav && have_prev ? (mean_nav - prev).norm() / std::sqrt(Scalar(2)) : Scalar(0);
     if (nav) prev = mean_nav, have_prev = true;
-    return std::hypot(excess(gravity_sigma(sigma0, f, f_pred, config_.accelerometer_disturbance_gain), sigma0),
-                      change / f.norm());
+    return std::hypot(known(gravity_disturbance(f, f_pred, config_.accelerometer_disturbance_gain)), change / f.norm());
   };
   Vec3 mean = w.mean, f = nav ? Vec3(q_at.rotation_matrix() * mean) : mean;
   if (!(f.norm() >= config_.attitude.min_specific_force)) return count(st, Status::degenerate_vector, st.invalid);
@@ -167,8 +166,7 @@ void Estimator<Scalar, I, A, H>::fuse_magnetometer(const MagnetometerSample<Scal
   last_m_ = s.field, have_m_ = true;
   // The heading's sigma (one magnetometer sample's heading after tilt compensation), inflated by the
   // field's departure from the reference in strength and dip (a magnet, a motor current).
-  const Scalar own =
-      excess(field_sigma(sigma0, s.field, q_at, field_ref_, config_.field_strength_gain, config_.field_dip_gain), sigma0);
+  const Scalar own = known(field_disturbance(s.field, q_at, field_ref_, config_.field_strength_gain, config_.field_dip_gain));
   field_hold_.observe(s.time_us, disturbance_beyond(own, sigma0), config_.disturbance_hold_us);
   const Scalar sigma = std::hypot(sigma0, std::max(own, field_hold_.inflated(config_.disturbance_hold_us)));
   if (!aligning && !heading_aligned_) {  // tilt-only start or a tilt re-alignment: this aligns the heading

@@ -13,6 +13,8 @@
 // inputs, and the lags in angle turned and in time (x - stage(x) through the same stages) bound the
 // drift's variance (lag_sigma).
 
+#include <cmath>
+
 #include "heliest/common/time.hpp"
 #include "heliest/math/quaternion.hpp"
 #include "heliest/math/types.hpp"
@@ -65,8 +67,10 @@ class TiltLowpass {
 
   /// The sigma (rad) of the output's direction from the frame's drift over the lag: a random walk of
   /// variance sigma_scale^2 per radian turned (theta_c = 1 rad, as process_noise.hpp has it) and
-  /// sigma_r^2 per second, and a bias error of variance bias_variance (per axis) over the lag L. By
-  /// Jensen's inequality the weighted mean's error has at most the walks' variance at the mean lag.
+  /// sigma_r^2 per second, and a bias error of variance bias_variance (per axis) over the lag L. The
+  /// weighted mean of a walk's increments over lags L_i has variance sum_ij w_i w_j s^2 min(L_i, L_j),
+  /// at most s^2 sum_i w_i L_i (min <= mean): the walk's variance at the mean lag; a bias error b
+  /// drifts it by exactly b L.
   Scalar lag_sigma(Scalar sigma_scale, Scalar sigma_r, Scalar bias_variance) const {
     const Scalar L = lag_time();
     return std::sqrt(sigma_scale * sigma_scale * lag_turn() + sigma_r * sigma_r * L + bias_variance * L * L);
