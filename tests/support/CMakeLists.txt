@@ -12,8 +12,9 @@ target_link_libraries(heliest_test_support INTERFACE heliest::heliest GTest::gte
 # deployed programs and uses the precompiled header like every other test.
 add_library(heliest_test_alloc_counter OBJECT alloc_counter.cpp)
 target_link_libraries(heliest_test_alloc_counter PRIVATE heliest_test_support heliest_warnings)
-# GCC would otherwise turn the replaced malloc's body into a call of itself (-fno-builtin: it is
-# not the builtin), and warn that operator new's malloc meets a free (-Wmismatched-new-delete).
+# -fno-builtin: these functions are the allocator, not calls of it, and GCC may not reason about
+# malloc, calloc and free as its builtins inside their own definitions (it folds a malloc and a
+# memset into a calloc, for one).
 target_compile_options(heliest_test_alloc_counter PRIVATE -fno-builtin)
 
 # heliest_no_alloc_test(TARGET): makes a heliest_add_test executable a no-allocation one (the

@@ -200,13 +200,16 @@ def write_report(path, results, commit, preset):
     w("")
     w("| log | " + " | ".join(("heliest",) + PEERS) + " |")
     w("|---|" + "---|" * (1 + len(PEERS)))
+
+    def cell(a):
+        return f"{fmt(a['attitude_deg']['rms'])} / {fmt(a['tilt_deg']['rms'])} / {fmt(a['heading_deg']['rms'])}"
+
     for r in results:
-        if "error" in r or "peers" not in r or not r["peers"]:
+        if "error" in r or "peers" not in r:
             continue
-
-        def cell(a):
-            return f"{fmt(a['attitude_deg']['rms'])} / {fmt(a['tilt_deg']['rms'])} / {fmt(a['heading_deg']['rms'])}"
-
+        if not r["peers"]:
+            w(f"| `{r['log']}` | {cell(r['vs_reference'])} | {r.get('peers_skipped', 'not run')} | | |")
+            continue
         w(f"| `{r['log']}` | {cell(r['vs_reference'])} | " + " | ".join(cell(r["peers"][p]) for p in PEERS) + " |")
     gt = [r for r in results if "vs_groundtruth" in r]
     if gt:

@@ -244,6 +244,9 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
     aligned = est[ESTIMATE_TIME][est["mode"] != MODE_WAITING_FOR_ATTITUDE]
     if len(aligned):
         res["peers"] = peers_agreement(stem + ".csv", ref, math.radians(decl), float(aligned[0]))
+        if not res["peers"]:
+            res["peers_skipped"] = ("not run: the peers take IMU increments (kind imu) and magnetometer "
+                                    "samples, and the sensor CSV lacks one of them")
     gt = stem + ".groundtruth.csv"
     if os.path.exists(gt):
         truth = read_reference_csv(gt)[0]
