@@ -175,33 +175,25 @@ TEST(SimRawCapture, ThePapersScenarioKeepsItsAccuracyThroughTheRawVectors) {
   const std::string cap = kDir + "paper_raw.log", truth = kDir + "paper_truth.csv", est = kDir + "paper_est.csv";
   ASSERT_EQ(run(kSim + " --duration 204.5 --step-start 200 --seed 1 --capture-raw --capture " + cap + " --out " + truth), 0);
   ASSERT_EQ(run(kRun + " --log " + cap + " --out " + est), 0);
-  std::map<long, std::vector<double>> truth_at;  // ms -> phi, theta, psi
-  {
-    std::ifstream in(truth);
-    std::string line;
-    std::getline(in, line);
-    const auto head = heliest::test::split_fields(line);
-    ASSERT_EQ(head.at(7), "phi[rad]");
-    ASSERT_EQ(head.at(9), "psi[rad]");
-    while (std::getline(in, line)) {
-      const auto f = heliest::test::split_fields(line);
-      truth_at[std::lround(std::stod(f.at(0)) * 1000)] = {std::stod(f.at(7)), std::stod(f.at(8)), std::stod(f.at(9))};
-    }
+  const auto truth_csv = heliest::test::read_csv_table(truth), est_csv = heliest::test::read_csv_table(est);
+  // Time and the three angles in each file, by name.
+  std::size_t tc[4], ec[4];
+  const char* angles[] = {"phi[rad]", "theta[rad]", "psi[rad]"};
+  tc[0] = truth_csv.column("t[s]"), ec[0] = est_csv.column("time[s]");
+  for (int i = 0; i < 3; ++i) tc[i + 1] = truth_csv.column(angles[i]), ec[i + 1] = est_csv.column(angles[i]);
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_LT(tc[i], truth_csv.header.size()) << i;
+    ASSERT_LT(ec[i], est_csv.header.size()) << i;
   }
+  std::map<long, const std::vector<double>*> truth_at;  // ms -> the truth's row
+  for (const auto& r : truth_csv.rows) truth_at[std::lround(r.at(tc[0]) * 1000)] = &r;
   double sum[3] = {0, 0, 0};
   long n = 0;
-  std::ifstream in(est);
-  std::string line;
-  std::getline(in, line);
-  const auto head = heliest::test::split_fields(line);
-  ASSERT_EQ(head.at(2), "phi[rad]");
-  ASSERT_EQ(head.at(4), "psi[rad]");
-  while (std::getline(in, line)) {
-    const auto f = heliest::test::split_fields(line);
-    const double t = std::stod(f.at(0));
+  for (const auto& r : est_csv.rows) {
+    const double t = r.at(ec[0]);
     const auto it = truth_at.find(std::lround(t * 1000));
     if (t < 100.0 || it == truth_at.end()) continue;
-    for (int i = 0; i < 3; ++i) sum[i] += std::pow(angle_diff(std::stod(f.at(2 + i)), it->second[i]), 2);
+    for (int i = 0; i < 3; ++i) sum[i] += std::pow(angle_diff(r.at(ec[i + 1]), it->second->at(tc[i + 1])), 2);
     ++n;
   }
   ASSERT_GT(n, 9000);  // 104.5 s of 100 Hz estimates
