@@ -66,7 +66,8 @@ target_compile_features(heliest_warnings INTERFACE cxx_std_17)
 set(HELIEST_INSTANCE_SOURCES
   src/instances/attitude_filter_float.cpp src/instances/attitude_filter_double.cpp
   src/instances/translation_filter_float.cpp src/instances/translation_filter_double.cpp
-  src/instances/estimator_float.cpp src/instances/estimator_double.cpp)
+  src/instances/estimator_float.cpp src/instances/estimator_double.cpp
+  src/instances/ins_filter_float.cpp src/instances/ins_filter_double.cpp)
 list(TRANSFORM HELIEST_INSTANCE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(heliest_instances STATIC EXCLUDE_FROM_ALL ${HELIEST_INSTANCE_SOURCES})
 target_link_libraries(heliest_instances PUBLIC heliest PRIVATE heliest_warnings)

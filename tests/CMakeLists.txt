@@ -59,7 +59,7 @@ endfunction()
 add_subdirectory(support)
 
 # Each area keeps its own tests; an area appears here once it exists.
-foreach(area math attitude translation estimator embedded sim results can tools package fuzz hostile settings realdata)
+foreach(area math attitude translation ins estimator embedded sim results can tools package fuzz hostile settings realdata)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -14,6 +14,7 @@ SCALE = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
 PROGRAMS = {
     "bench_attitude": "attitude filter (tests/bench/bench_attitude.cpp)",
     "bench_estimator": "Estimator step (tests/bench/bench_estimator.cpp)",
+    "bench_ins": "coupled inertial filter (tests/bench/bench_ins.cpp)",
     "heliest_can_bench": "CAN codec and logs (tests/can/bench_can.cpp)",
     "heliest_sim_bench": "simulator (sim/bench/bench_sim.cpp)",
 }

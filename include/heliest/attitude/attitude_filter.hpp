@@ -23,6 +23,7 @@
 #include "heliest/attitude/transition.hpp"
 #include "heliest/attitude/vector_observations.hpp"
 #include "heliest/common/finite.hpp"
+#include "heliest/common/innovation.hpp"
 #include "heliest/common/status.hpp"
 #include "heliest/common/update_result.hpp"
 #include "heliest/math/euler.hpp"
@@ -360,20 +361,15 @@ UpdateResult<Scalar, M> AttitudeFilter<Scalar>::update(const Eigen::Matrix<Scala
                                                        const Eigen::Matrix<Scalar, M, 6>& H,
                                                        const Eigen::Matrix<Scalar, M, M>& R, Scalar gate,
                                                        UpdateCounters& counter) {
-  using VecM = Eigen::Matrix<Scalar, M, 1>;
-  using MatM = Eigen::Matrix<Scalar, M, M>;
   UpdateResult<Scalar, M> r;
   r.innovation = residual;
   if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
   const Eigen::Matrix<Scalar, 6, M> PHt = P_ * H.transpose();
-  r.S = H * PHt + R;
-  r.S = symmetric_part(r.S);
-  const Eigen::LLT<MatM> llt(r.S);
-  if (llt.info() != Eigen::Success) return invalid(r, Status::singular_innovation, counter);
-  const VecM Sinv_z = llt.solve(residual);
-  r.nis = residual.dot(Sinv_z);
-  if (gate > Scalar(0) && !(r.nis <= gate)) {
-    r.status = Status::rejected_by_gate;
+  Eigen::LLT<Eigen::Matrix<Scalar, M, M>> llt;
+  if (const Status s = innovation_test(residual, H, PHt, R, gate, r, llt); s == Status::singular_innovation) {
+    return invalid(r, s, counter);
+  } else if (s == Status::rejected_by_gate) {
+    r.status = s;
     ++counter.gated;
     return r;
   }

@@ -1,0 +1,383 @@
+#pragma once
+// heliest::InsFilter: a GPS-aided inertial navigator, one error-state Kalman filter coupling attitude,
+// velocity, position and both sensor biases (docs/ins.md). The unit the paper flew, the C-MIGITS II,
+// is such a coupled GPS/INS: GPS velocity and position make the tilt observable through the velocity
+// error whatever the vehicle's acceleration, where the paper's decoupled filters take their tilt from
+// inclinometers that read the specific force.
+//
+// Nominal state (ins_nominal.hpp): JPL quaternion q, NED velocity v and position p, gyro and
+// accelerometer biases, propagated from delta-theta and delta-v increments (eq. 10 with coning,
+// eq. I5 with sculling, eq. I6). Error state (ins_types.hpp, 15): the paper's delta-theta, delta-v,
+// delta-p, delta-b_g, delta-b_a; covariance by eqs. I8-I14. Updates (eq. I15-I19): GPS position and
+// velocity at the antenna (lever arm), yaw, the magnetometer's heading, and the accelerometer's
+// direction as an optional tilt aid; each gated on its NIS, Joseph form, then the error is injected
+// into the nominal state and reset to zero.
+//
+// Fixed-size Eigen only: no heap, no exceptions, nothing blocking. Every call returns a Status; a
+// rejected input leaves the state exactly as it was.
+
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "heliest/attitude/gyro_integrator.hpp"
+#include "heliest/attitude/vector_observations.hpp"
+#include "heliest/attitude/vector_sensors.hpp"
+#include "heliest/common/finite.hpp"
+#include "heliest/common/innovation.hpp"
+#include "heliest/common/status.hpp"
+#include "heliest/common/update_result.hpp"
+#include "heliest/ins/ins_filter_config.hpp"
+#include "heliest/ins/ins_measurements.hpp"
+#include "heliest/ins/ins_nominal.hpp"
+#include "heliest/ins/ins_process_noise.hpp"
+#include "heliest/ins/ins_transition.hpp"
+#include "heliest/ins/ins_types.hpp"
+#include "heliest/math/euler.hpp"
+#include "heliest/math/quaternion.hpp"
+#include "heliest/math/spd_solve.hpp"
+
+namespace heliest {
+
+struct InsCounters {
+  std::uint32_t propagations = 0;
+  std::uint32_t rejected_propagations = 0;
+  UpdateCounters gps_position, gps_velocity, heading, gravity, field;
+};
+
+template <typename Scalar>
+class InsFilter {
+ public:
+  using Config = InsFilterConfig<Scalar>;
+  using State = ins::NominalState<Scalar>;
+  using Quat = Quaternion<Scalar>;
+  using Vec3 = Vector3<Scalar>;
+  using Mat3 = Matrix3<Scalar>;
+  using Vec15 = ins::Vector15<Scalar>;
+  using Mat15 = ins::Matrix15<Scalar>;
+
+  /// The settings are validated as by set_config(): an invalid config is kept, reported by
+  /// config_status() and by initialise(), and the filter stays uninitialised.
+  explicit InsFilter(const Config& config = Config()) : config_(config), config_status_(validate(config)) {}
+
+  /// Starts at x0 with the configured diagonal covariance.
+  Status initialise(const State& x0);
+  /// Starts at x0 with covariance P0 (symmetric positive definite).
+  Status initialise(const State& x0, const Mat15& P0);
+  /// Forgets the state and the counters.
+  void reset() {
+    initialised_ = false;
+    counters_ = {};
+  }
+
+  // ---- propagation (eqs. 10, I5-I14) ------------------------------------------------------
+
+  /// One IMU step: delta-theta (rad) and delta-v (m/s) accumulated over the last dt seconds, as a
+  /// C-MIGITS or a PX4 IMU delivers them. Status: ok, not_initialised, bad_dt, non_finite_input,
+  /// rate_out_of_range, specific_force_out_of_range (the state untouched unless ok).
+  Status propagate(const Vec3& delta_theta, const Vec3& delta_v, Scalar dt);
+
+  // ---- updates (eqs. I15-I19) --------------------------------------------------------------
+
+  /// GPS position of the antenna (NED from the origin, m). sigma <= 0: config sigma_gps_position.
+  UpdateResult<Scalar, 3> update_gps_position(const Vec3& p_antenna, Scalar sigma = Scalar(0));
+  /// GPS velocity of the antenna (NED, m/s). sigma <= 0: config sigma_gps_velocity.
+  UpdateResult<Scalar, 3> update_gps_velocity(const Vec3& v_antenna, Scalar sigma = Scalar(0));
+  /// Yaw psi (rad, the Euler yaw of the body, e.g. from a compass or a dual-antenna GPS).
+  /// euler_singular within config euler_singularity_margin of pitch +-90 deg.
+  UpdateResult<Scalar, 1> update_yaw(Scalar yaw, Scalar sigma = Scalar(0));
+  /// The magnetometer's heading only (vector_observations.hpp heading_observation: m_body against
+  /// the reference field m_ref, NED; a disturbed field turns the heading, never the tilt).
+  UpdateResult<Scalar, 1> update_field_heading(const Vec3& m_body, const Vec3& m_ref, Scalar sigma = Scalar(0));
+  /// The accelerometer as a tilt aid (off in the Estimator's coupled mode by default): the specific
+  /// force f_body against the predicted R^T (a_nav - g), a_nav the acceleration the filter itself
+  /// knows (zero in hover).
+  UpdateResult<Scalar, 2> update_gravity(const Vec3& f_body, const Vec3& a_nav, Scalar sigma = Scalar(0));
+
+  /// A generic linear update of the error state: residual = H x + noise(R).
+  template <int M>
+  UpdateResult<Scalar, M> update(const Eigen::Matrix<Scalar, M, 1>& residual, const ins::Jacobian<Scalar, M>& H,
+                                 const Eigen::Matrix<Scalar, M, M>& R, Scalar gate, UpdateCounters& counter);
+
+  // ---- accessors ----------------------------------------------------------------------------
+
+  const State& state() const { return x_; }
+  const Mat15& covariance() const { return P_; }
+  /// Bias-corrected body rate (inertial) at the last step, rad/s.
+  const Vec3& rate() const { return last_rate_; }
+  bool initialised() const { return initialised_; }
+  const InsCounters& counters() const { return counters_; }
+  const Config& config() const { return config_; }
+  Status config_status() const { return config_status_; }
+  Status set_config(const Config& c) {
+    if (const Status s = validate(c); s != Status::ok) return s;
+    config_ = c;
+    config_status_ = Status::ok;
+    return Status::ok;
+  }
+  /// The configured start covariance (diagonal).
+  Mat15 initial_covariance() const;
+
+  /// Noise figures finite and positive (the random walks may be 0), limits finite, positive and
+  /// ordered, gates not NaN, lever arm finite, latitude within +-90 deg.
+  static Status validate(const Config& c);
+
+
+ private:
+  template <int M>
+  static UpdateResult<Scalar, M> invalid(UpdateResult<Scalar, M> r, Status s, UpdateCounters& counter) {
+    r.status = s;
+    ++counter.invalid;
+    return r;
+  }
+
+  /// A vector model's residual and H (attitude columns) through update().
+  template <int M>
+  UpdateResult<Scalar, M> update_vector(const VectorObservation<Scalar, M>& o, Scalar sigma, Scalar gate,
+                                        UpdateCounters& counter);
+
+  /// (I - KH) P (I - KH)^T + K R K^T, symmetric.
+  static Mat15 joseph_form(const Mat15& P, const Mat15& KH, const Mat15& KRKt) {
+    const Mat15 IKH = Mat15::Identity() - KH;
+    Mat15 out = IKH * P * IKH.transpose();
+    out += KRKt;
+    return symmetric_part(out);
+  }
+
+  /// Injects an estimated error dx into the nominal state (q = dq(dtheta) (x) q_hat, the rest added).
+  State injected(const Vec15& dx) const;
+
+  Config config_;
+  Status config_status_ = Status::ok;
+  State x_;
+  Mat15 P_ = Mat15::Identity();
+  GyroIntegrator<Scalar> gyro_;
+  Vec3 prev_dtheta_ = Vec3::Zero(), prev_dv_ = Vec3::Zero();
+  bool have_prev_ = false;
+  Vec3 last_rate_ = Vec3::Zero();
+  bool initialised_ = false;
+  InsCounters counters_;
+};
+
+// ---- definitions ----------------------------------------------------------------------------
+
+template <typename Scalar>
+Status InsFilter<Scalar>::validate(const Config& c) {
+  const auto pos = [](Scalar x) { return x > Scalar(0) && std::isfinite(x); };
+  const auto nonneg = [](Scalar x) { return x >= Scalar(0) && std::isfinite(x); };
+  if (!(pos(c.sigma_r) && nonneg(c.sigma_w) && pos(c.sigma_q) && nonneg(c.sigma_accel_bias) &&
+        pos(c.sigma_gps_position) && pos(c.sigma_gps_velocity) && pos(c.sigma_heading) && pos(c.sigma_gravity) &&
+        pos(c.sigma_field) && is_finite(c.lever_arm) && !std::isnan(c.gate_gps_position) &&
+        !std::isnan(c.gate_gps_velocity) && !std::isnan(c.gate_heading) && !std::isnan(c.gate_gravity) &&
+        !std::isnan(c.gate_field) && pos(c.initial_sigma_attitude) && pos(c.initial_sigma_velocity) &&
+        pos(c.initial_sigma_position) && pos(c.initial_sigma_gyro_bias) && pos(c.initial_sigma_accel_bias) &&
+        std::isfinite(c.nav.latitude) && std::fabs(c.nav.latitude) <= Scalar(pi / 2) && std::isfinite(c.nav.height) &&
+        pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.max_rate_norm) && pos(c.max_specific_force) &&
+        pos(c.unit_tolerance) && pos(c.euler_singularity_margin) && c.euler_singularity_margin < Scalar(pi / 2) &&
+        pos(c.min_field_ratio) && c.min_field_ratio < Scalar(1) && pos(c.min_specific_force)))
+    return Status::bad_noise;
+  return Status::ok;
+}
+
+template <typename Scalar>
+typename InsFilter<Scalar>::Mat15 InsFilter<Scalar>::initial_covariance() const {
+  Vec15 d;
+  const auto sq = [](Scalar s) { return s * s; };
+  d << Vec3::Constant(sq(config_.initial_sigma_attitude)), Vec3::Constant(sq(config_.initial_sigma_velocity)),
+      Vec3::Constant(sq(config_.initial_sigma_position)), Vec3::Constant(sq(config_.initial_sigma_gyro_bias)),
+      Vec3::Constant(sq(config_.initial_sigma_accel_bias));
+  return d.asDiagonal();
+}
+
+template <typename Scalar>
+Status InsFilter<Scalar>::initialise(const State& x0) {
+  return initialise(x0, initial_covariance());
+}
+
+template <typename Scalar>
+Status InsFilter<Scalar>::initialise(const State& x0, const Mat15& P0) {
+  if (config_status_ != Status::ok) return config_status_;
+  if (!is_finite(x0.q.coeffs()) || !is_finite(x0.v) || !is_finite(x0.p) || !is_finite(x0.gyro_bias) ||
+      !is_finite(x0.accel_bias) || !is_finite(P0))
+    return Status::non_finite_input;
+  if (std::fabs(x0.q.norm() - Scalar(1)) > config_.unit_tolerance) return Status::not_unit_quaternion;
+  const Mat15 Ps = symmetric_part(P0);
+  if (Eigen::LLT<Mat15>(Ps).info() != Eigen::Success) return Status::bad_covariance;
+  x_ = x0;
+  x_.q = x0.q.normalized().canonical();
+  P_ = Ps;
+  gyro_.reset();
+  have_prev_ = false;
+  prev_dtheta_.setZero();
+  prev_dv_.setZero();
+  last_rate_.setZero();
+  initialised_ = true;
+  return Status::ok;
+}
+
+template <typename Scalar>
+Status InsFilter<Scalar>::propagate(const Vec3& delta_theta, const Vec3& delta_v, Scalar dt) {
+  const auto reject = [this](Status s) {
+    ++counters_.rejected_propagations;
+    return s;
+  };
+  if (!initialised_) return reject(Status::not_initialised);
+  if (!std::isfinite(dt) || !(dt >= config_.min_dt) || !(dt <= config_.max_dt)) return reject(Status::bad_dt);
+  if (!is_finite(delta_theta) || !is_finite(delta_v)) return reject(Status::non_finite_input);
+  if (delta_theta.norm() > config_.max_rate_norm * dt) return reject(Status::rate_out_of_range);
+  if (delta_v.norm() > config_.max_specific_force * dt) return reject(Status::specific_force_out_of_range);
+
+  ins::StrapdownStep<Scalar> s;
+  gyro_.from_increment(delta_theta, dt, x_.gyro_bias, s.w_start, s.w_end);
+  s.dtheta = delta_theta - x_.gyro_bias * dt;
+  s.dv = delta_v - x_.accel_bias * dt;
+  s.dtheta_prev = have_prev_ ? prev_dtheta_ : Vec3::Zero();
+  s.dv_prev = have_prev_ ? prev_dv_ : Vec3::Zero();
+  s.dt = dt;
+
+  ins::StepLinearisation<Scalar> lin;
+  lin.R0 = x_.q.body_to_nav();
+  lin.w = s.dtheta / dt;
+  lin.f = s.dv / dt;
+  lin.earth_rate = config_.nav.earth_rate();
+  lin.gradient = config_.nav.gravity_gradient(x_.p);
+  lin.dt = dt;
+  ins::ImuNoise<Scalar> noise;
+  noise.sigma_r = config_.sigma_r;
+  noise.sigma_w = config_.sigma_w;
+  noise.sigma_q = config_.sigma_q;
+  noise.sigma_ab = config_.sigma_accel_bias;
+
+  const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
+  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise(lin, noise));  // eq. I13
+  ins::propagate_nominal(x_, s, config_.nav);                                  // eqs. 10, I5, I6
+  prev_dtheta_ = s.dtheta;
+  prev_dv_ = s.dv;
+  have_prev_ = true;
+  last_rate_ = lin.w;
+  ++counters_.propagations;
+  return Status::ok;
+}
+
+template <typename Scalar>
+template <int M>
+UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M, 1>& residual,
+                                                  const ins::Jacobian<Scalar, M>& H,
+                                                  const Eigen::Matrix<Scalar, M, M>& R, Scalar gate,
+                                                  UpdateCounters& counter) {
+  using Gain = Eigen::Matrix<Scalar, ins::kStates, M>;
+  UpdateResult<Scalar, M> r;
+  r.innovation = residual;
+  if (!initialised_) return invalid(r, Status::not_initialised, counter);
+  if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
+  const Gain PHt = P_ * H.transpose();
+  Eigen::LLT<Eigen::Matrix<Scalar, M, M>> llt;  // eq. I15
+  if (const Status s = innovation_test(residual, H, PHt, R, gate, r, llt); s == Status::singular_innovation) {
+    return invalid(r, s, counter);
+  } else if (s == Status::rejected_by_gate) {
+    r.status = s;
+    ++counter.gated;
+    return r;
+  }
+  // K = P H^T S^-1 (eq. I16), column by column (spd_solve.hpp: no blocked solver, no allocator).
+  const Gain K = solve_columns(llt, Eigen::Matrix<Scalar, M, ins::kStates>(PHt.transpose())).transpose();
+  const Vec15 dx = K * residual;
+  // Joseph form (eq. I17), its 15 x 15 products in one function for every M.
+  const Mat15 P = joseph_form(P_, Mat15(K * H), Mat15(K * R * K.transpose()));
+  const State x = injected(dx);  // eq. I18
+  if (!is_finite(P) || !is_finite(x.q.coeffs()) || !is_finite(x.v) || !is_finite(x.p))
+    return invalid(r, Status::non_finite_input, counter);
+  x_ = x;
+  P_ = P;
+  ++counter.accepted;
+  return r;
+}
+
+template <typename Scalar>
+typename InsFilter<Scalar>::State InsFilter<Scalar>::injected(const Vec15& dx) const {
+  State x = x_;
+  x.q = (Quat::from_rotation_vector(Vec3(dx.template segment<3>(ins::kAtt))) * x_.q).normalized().canonical();
+  x.v += dx.template segment<3>(ins::kVel);
+  x.p += dx.template segment<3>(ins::kPos);
+  x.gyro_bias += dx.template segment<3>(ins::kGyroBias);
+  x.accel_bias += dx.template segment<3>(ins::kAccelBias);
+  return x;
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> InsFilter<Scalar>::update_gps_position(const Vec3& p_antenna, Scalar sigma) {
+  if (!initialised_) return invalid(UpdateResult<Scalar, 3>(), Status::not_initialised, counters_.gps_position);
+  if (!is_finite(p_antenna) || !std::isfinite(sigma))
+    return invalid(UpdateResult<Scalar, 3>(), Status::non_finite_input, counters_.gps_position);
+  const auto m = ins::gps_position_model(x_, config_.lever_arm, p_antenna);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps_position;
+  return update<3>(m.residual, m.H, Mat3::Identity() * (s * s), config_.gate_gps_position, counters_.gps_position);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> InsFilter<Scalar>::update_gps_velocity(const Vec3& v_antenna, Scalar sigma) {
+  if (!initialised_) return invalid(UpdateResult<Scalar, 3>(), Status::not_initialised, counters_.gps_velocity);
+  if (!is_finite(v_antenna) || !std::isfinite(sigma))
+    return invalid(UpdateResult<Scalar, 3>(), Status::non_finite_input, counters_.gps_velocity);
+  const auto m = ins::gps_velocity_model(x_, config_.lever_arm, last_rate_, v_antenna);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps_velocity;
+  return update<3>(m.residual, m.H, Mat3::Identity() * (s * s), config_.gate_gps_velocity, counters_.gps_velocity);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 1> InsFilter<Scalar>::update_yaw(Scalar yaw, Scalar sigma) {
+  if (!initialised_) return invalid(UpdateResult<Scalar, 1>(), Status::not_initialised, counters_.heading);
+  if (!std::isfinite(yaw) || !std::isfinite(sigma))
+    return invalid(UpdateResult<Scalar, 1>(), Status::non_finite_input, counters_.heading);
+  const Mat3 Rb = x_.q.body_to_nav();
+  if (!(std::hypot(Rb(0, 0), Rb(1, 0)) > std::sin(config_.euler_singularity_margin)))
+    return invalid(UpdateResult<Scalar, 1>(), Status::euler_singular, counters_.heading);
+  const auto m = ins::yaw_model(x_, yaw);
+  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_heading;
+  return update<1>(m.residual, m.H, Eigen::Matrix<Scalar, 1, 1>::Constant(s * s), config_.gate_heading,
+                   counters_.heading);
+}
+
+template <typename Scalar>
+template <int M>
+UpdateResult<Scalar, M> InsFilter<Scalar>::update_vector(const VectorObservation<Scalar, M>& o, Scalar sigma,
+                                                         Scalar gate, UpdateCounters& counter) {
+  if (o.status != Status::ok) return invalid(UpdateResult<Scalar, M>(), o.status, counter);
+  ins::Jacobian<Scalar, M> H = ins::Jacobian<Scalar, M>::Zero();
+  H.template middleCols<3>(ins::kAtt) = o.H;
+  const Scalar s = sigma * o.noise_scale;
+  return update<M>(o.residual, H, Eigen::Matrix<Scalar, M, M>::Identity() * (s * s), gate, counter);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 1> InsFilter<Scalar>::update_field_heading(const Vec3& m_body, const Vec3& m_ref, Scalar sigma) {
+  if (!initialised_) return invalid(UpdateResult<Scalar, 1>(), Status::not_initialised, counters_.field);
+  if (!is_finite(m_body) || !is_finite(m_ref) || !std::isfinite(sigma))
+    return invalid(UpdateResult<Scalar, 1>(), Status::non_finite_input, counters_.field);
+  auto o = heading_observation(x_.q, m_body, m_ref, vector_sensor_min_fraction<Scalar>());
+  if (o.status == Status::ok && !(m_body.norm() >= config_.min_field_ratio * m_ref.norm()))
+    o.status = Status::degenerate_vector;
+  return update_vector<1>(o, sigma > Scalar(0) ? sigma : config_.sigma_field, config_.gate_field, counters_.field);
+}
+
+// The accelerometer's direction against f_n = a_nav - g_n(p) (eq. I19c), the attitude filter's model.
+template <typename Scalar>
+UpdateResult<Scalar, 2> InsFilter<Scalar>::update_gravity(const Vec3& f_body, const Vec3& a_nav, Scalar sigma) {
+  if (!initialised_) return invalid(UpdateResult<Scalar, 2>(), Status::not_initialised, counters_.gravity);
+  if (!is_finite(f_body) || !is_finite(a_nav) || !std::isfinite(sigma))
+    return invalid(UpdateResult<Scalar, 2>(), Status::non_finite_input, counters_.gravity);
+  const Vec3 f_nav = a_nav - config_.nav.gravity(x_.p);
+  const auto o = direction_observation(x_.q, f_nav, f_body, config_.min_specific_force, config_.min_specific_force);
+  return update_vector<2>(o, sigma > Scalar(0) ? sigma : config_.sigma_gravity, config_.gate_gravity,
+                          counters_.gravity);
+}
+
+#ifdef HELIEST_EXTERN_TEMPLATES
+// Instantiated once, in the project's heliest_instances library (src/instances/).
+extern template class InsFilter<float>;
+extern template class InsFilter<double>;
+#endif
+
+}  // namespace heliest

@@ -1,0 +1,159 @@
+#pragma once
+// The coupled filter's error-state transition Phi(t_k, t_k-1) in closed form, and the covariance
+// propagation that uses its sparsity (docs/ins.md, eqs. I8-I13).
+//
+// Continuous error dynamics (docs/ins.md, eq. I7), with R = C(q)^T (body to NED), w the bias-corrected
+// body rate (the gyros' own, inertial rate), f the bias-corrected specific force (body), W the Earth
+// rate (NED) and G the gravity gradient:
+//   d(delta-theta)/dt = [[w]] delta-theta - delta-b_g - n_g          ([[w]] = -[w x], the paper's eq. 18)
+//   d(delta-v)/dt     = -R [f x] delta-theta - 2 [W x] delta-v + G delta-p - R delta-b_a - R n_a
+//   d(delta-p)/dt     = delta-v
+//   d(delta-b_g)/dt = n_wg,   d(delta-b_a)/dt = n_wa
+// Over one step w and f are held at their means and R turns with the body, R(tau) = R0 Theta(tau)^T,
+// Theta(tau) = exp([[w]] tau). With A = [[w]] and the kernels f_n of math/kernels.hpp:
+//   Theta, Psi (the paper's eq. 20), Psi2 = int_0^dt Psi = I dt^2/2 + A dt^3 f3 + A^2 dt^4 f4     (I8)
+//   Phi_tt = Theta,  Phi_tg = -Psi                                     (the paper's eq. 17, exact)
+//   Phi_vt = -R0 [(Psi^T f) x],   Phi_pt = -R0 [(Psi2^T f) x]                                   (I9)
+//   Phi_va = -R0 Psi^T,           Phi_pa = -R0 Psi2^T                                           (I10)
+// exact for constant w and f (Theta^T [f x] Theta = [(Theta^T f) x] turns the integrand into a
+// rotated f); the gyro bias's path into velocity is a series,
+//   Phi_vg = R0 ([f x] dt^2/2 + ([w x][f x] - [f x][w x]/2) dt^3/3)                             (I11)
+//   Phi_pg = R0 ([f x] dt^3/6 + ([w x][f x] - [f x][w x]/2) dt^4/12)
+// with errors O(|w|^2 |f| dt^4) and O(|w|^2 |f| dt^5); Coriolis and the gravity gradient to first order,
+//   Phi_vv = I - 2 [W x] dt + G dt^2/2,  Phi_vp = G dt,  Phi_pv = I dt - [W x] dt^2 + G dt^3/6,
+//   Phi_pp = I + G dt^2/2                                                                        (I12)
+// (to second order in W dt and first in G dt^2), their products with the attitude and bias columns (O(|W| |f| dt^2), O(|G| |f| dt^3)) left out.
+// tests/ins/test_ins_transition.cpp checks every entry against a product of matrix exponentials at the
+// IMU period and at ten times it.
+//
+// The covariance propagation P <- Phi P Phi^T + Q_d (I13) multiplies by the blocks above only: the
+// bias rows of Phi are the identity's, the attitude rows have two blocks, and G is diagonal.
+
+#include "heliest/attitude/transition.hpp"
+#include "heliest/ins/ins_types.hpp"
+#include "heliest/math/kernels.hpp"
+#include "heliest/math/skew.hpp"
+#include "heliest/math/spd_solve.hpp"
+#include "heliest/math/types.hpp"
+
+namespace heliest {
+namespace ins {
+
+/// Psi2 = int_0^dt Psi(tau) dtau (eq. I8).
+template <typename Scalar>
+Matrix3<Scalar> attitude_Psi2(const Vector3<Scalar>& w, Scalar dt) {
+  const Matrix3<Scalar> A = skew(w);
+  const Scalar t = w.norm() * dt;
+  const Scalar dt2 = dt * dt;
+  return Matrix3<Scalar>::Identity() * (dt2 / Scalar(2)) + A * (dt2 * dt * kernels::f3(t)) +
+         A * A * (dt2 * dt2 * kernels::f4(t));
+}
+
+/// The step's inputs to Phi and Q_d.
+template <typename Scalar>
+struct StepLinearisation {
+  Matrix3<Scalar> R0 = Matrix3<Scalar>::Identity();  ///< body to NED at t_k-1
+  Vector3<Scalar> w = Vector3<Scalar>::Zero();       ///< mean bias-corrected body rate, rad/s
+  Vector3<Scalar> f = Vector3<Scalar>::Zero();       ///< mean bias-corrected specific force (body), m/s^2
+  Vector3<Scalar> earth_rate = Vector3<Scalar>::Zero();  ///< W, NED, rad/s
+  Vector3<Scalar> gradient = Vector3<Scalar>::Zero();    ///< diag(G), 1/s^2
+  Scalar dt = Scalar(0);
+};
+
+/// The blocks of Phi that are not zero or the identity.
+template <typename Scalar>
+struct InsTransition {
+  using Mat3 = Matrix3<Scalar>;
+  Mat3 tt, tg;                  ///< Theta, -Psi
+  Mat3 vt, vv, vg, va;          ///< velocity row
+  Mat3 pt, pv, pg, pa;          ///< position row
+  Vector3<Scalar> vp, pp;       ///< diagonal blocks: G dt, I + G dt^2/2
+
+  /// Phi as a dense matrix (tests, the dense benchmark).
+  Matrix15<Scalar> dense() const {
+    Matrix15<Scalar> Phi = Matrix15<Scalar>::Identity();
+    Phi.template block<3, 3>(kAtt, kAtt) = tt;
+    Phi.template block<3, 3>(kAtt, kGyroBias) = tg;
+    Phi.template block<3, 3>(kVel, kAtt) = vt;
+    Phi.template block<3, 3>(kVel, kVel) = vv;
+    Phi.template block<3, 3>(kVel, kPos) = vp.asDiagonal();
+    Phi.template block<3, 3>(kVel, kGyroBias) = vg;
+    Phi.template block<3, 3>(kVel, kAccelBias) = va;
+    Phi.template block<3, 3>(kPos, kAtt) = pt;
+    Phi.template block<3, 3>(kPos, kVel) = pv;
+    Phi.template block<3, 3>(kPos, kPos) = pp.asDiagonal();
+    Phi.template block<3, 3>(kPos, kGyroBias) = pg;
+    Phi.template block<3, 3>(kPos, kAccelBias) = pa;
+    return Phi;
+  }
+};
+
+/// Eqs. I8-I12.
+template <typename Scalar>
+InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
+  using Mat3 = Matrix3<Scalar>;
+  const Scalar dt = s.dt, dt2 = dt * dt, dt3 = dt2 * dt;
+  const Mat3 I = Mat3::Identity();
+  const Mat3 Psi = attitude_Psi(s.w, dt);
+  const Mat3 Psi2 = attitude_Psi2(s.w, dt);
+  const Mat3 F = cross_matrix(s.f), Wb = cross_matrix(s.w), We = cross_matrix(s.earth_rate);
+  const Mat3 bias_series = Wb * F - F * Wb / Scalar(2);
+  InsTransition<Scalar> T;
+  T.tt = attitude_Theta(s.w, dt);
+  T.tg = -Psi;
+  T.vt = -s.R0 * cross_matrix(Vector3<Scalar>(Psi.transpose() * s.f));
+  T.pt = -s.R0 * cross_matrix(Vector3<Scalar>(Psi2.transpose() * s.f));
+  T.va = -s.R0 * Psi.transpose();
+  T.pa = -s.R0 * Psi2.transpose();
+  T.vg = s.R0 * (F * (dt2 / Scalar(2)) + bias_series * (dt3 / Scalar(3)));
+  T.pg = s.R0 * (F * (dt3 / Scalar(6)) + bias_series * (dt3 * dt / Scalar(12)));
+  const Mat3 Gd = s.gradient.asDiagonal();
+  T.vv = I - We * (Scalar(2) * dt) + Gd * (dt2 / Scalar(2));
+  T.pv = I * dt - We * dt2 + Gd * (dt3 / Scalar(6));
+  T.vp = s.gradient * dt;
+  T.pp = Vector3<Scalar>::Ones() + s.gradient * (dt2 / Scalar(2));
+  return T;
+}
+
+/// Eq. I13: Phi P Phi^T + Q, with Phi's zero and identity blocks skipped; symmetric on return.
+template <typename Scalar>
+Matrix15<Scalar> propagate_covariance(const InsTransition<Scalar>& T, const Matrix15<Scalar>& P,
+                                      const Matrix15<Scalar>& Q) {
+  using RowBlock = Eigen::Matrix<Scalar, 3, kStates>;
+  // M = Phi P, by rows of blocks.
+  Matrix15<Scalar> M;
+  const auto Pt = P.template middleRows<3>(kAtt);
+  const auto Pv = P.template middleRows<3>(kVel);
+  const auto Pp = P.template middleRows<3>(kPos);
+  const auto Pg = P.template middleRows<3>(kGyroBias);
+  const auto Pa = P.template middleRows<3>(kAccelBias);
+  M.template middleRows<3>(kAtt).noalias() = T.tt * Pt + T.tg * Pg;
+  RowBlock mv = T.vt * Pt + T.vv * Pv + T.vg * Pg + T.va * Pa;
+  mv.noalias() += T.vp.asDiagonal() * Pp;
+  M.template middleRows<3>(kVel) = mv;
+  RowBlock mp = T.pt * Pt + T.pv * Pv + T.pg * Pg + T.pa * Pa;
+  mp.noalias() += T.pp.asDiagonal() * Pp;
+  M.template middleRows<3>(kPos) = mp;
+  M.template bottomRows<6>() = P.template bottomRows<6>();
+  // N = M Phi^T = (Phi M^T)^T, by columns of blocks.
+  using ColBlock = Eigen::Matrix<Scalar, kStates, 3>;
+  const auto Mt = M.template middleCols<3>(kAtt);
+  const auto Mv = M.template middleCols<3>(kVel);
+  const auto Mp = M.template middleCols<3>(kPos);
+  const auto Mg = M.template middleCols<3>(kGyroBias);
+  const auto Ma = M.template middleCols<3>(kAccelBias);
+  Matrix15<Scalar> N;
+  N.template middleCols<3>(kAtt).noalias() = Mt * T.tt.transpose() + Mg * T.tg.transpose();
+  ColBlock nv = Mt * T.vt.transpose() + Mv * T.vv.transpose() + Mg * T.vg.transpose() + Ma * T.va.transpose();
+  nv.noalias() += Mp * T.vp.asDiagonal();
+  N.template middleCols<3>(kVel) = nv;
+  ColBlock np = Mt * T.pt.transpose() + Mv * T.pv.transpose() + Mg * T.pg.transpose() + Ma * T.pa.transpose();
+  np.noalias() += Mp * T.pp.asDiagonal();
+  N.template middleCols<3>(kPos) = np;
+  N.template rightCols<6>() = M.template rightCols<6>();
+  N += Q;
+  return symmetric_part(N);
+}
+
+}  // namespace ins
+}  // namespace heliest
