@@ -141,7 +141,7 @@ class InsFilter {
   /// (I - KH) P (I - KH)^T + K R K^T, symmetric.
   static Mat15 joseph_form(const Mat15& P, const Mat15& KH, const Mat15& KRKt) {
     const Mat15 IKH = Mat15::Identity() - KH;
-    Mat15 out = IKH * P * IKH.transpose();
+    Mat15 out = Mat15(IKH.lazyProduct(P)).lazyProduct(IKH.transpose());
     out += KRKt;
     return symmetric_part(out);
   }
@@ -272,7 +272,7 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   r.innovation = residual;
   if (!initialised_) return invalid(r, Status::not_initialised, counter);
   if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
-  const Gain PHt = P_ * H.transpose();
+  const Gain PHt = P_.lazyProduct(H.transpose());
   Eigen::LLT<Eigen::Matrix<Scalar, M, M>> llt;  // eq. I15
   if (const Status s = innovation_test(residual, H, PHt, R, gate, r, llt); s == Status::singular_innovation) {
     return invalid(r, s, counter);
@@ -285,7 +285,7 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   const Gain K = solve_columns(llt, Eigen::Matrix<Scalar, M, ins::kStates>(PHt.transpose())).transpose();
   const Vec15 dx = K * residual;
   // Joseph form (eq. I17), its 15 x 15 products in one function for every M.
-  const Mat15 P = joseph_form(P_, Mat15(K * H), Mat15(K * R * K.transpose()));
+  const Mat15 P = joseph_form(P_, Mat15(K.lazyProduct(H)), Mat15(Gain(K.lazyProduct(R)).lazyProduct(K.transpose())));
   const State x = injected(dx);  // eq. I18
   if (!is_finite(P) || !is_finite(x.q.coeffs()) || !is_finite(x.v) || !is_finite(x.p))
     return invalid(r, Status::non_finite_input, counter);

@@ -27,7 +27,10 @@
 // IMU period and at ten times it.
 //
 // The covariance propagation P <- Phi P Phi^T + Q_d (I13) multiplies by the blocks above only: the
-// bias rows of Phi are the identity's, the attitude rows have two blocks, and G is diagonal.
+// bias rows of Phi are the identity's, the attitude rows have two blocks, and G is diagonal. Its
+// products (and the filter's 15 x 15 ones) are Eigen's lazy, coefficient-based ones: the blocked
+// product kernels they would otherwise take cost a quarter of the filter's compile time and were no
+// faster at these sizes (bench_ins).
 
 #include "heliest/attitude/transition.hpp"
 #include "heliest/ins/ins_types.hpp"
@@ -127,11 +130,11 @@ Matrix15<Scalar> propagate_covariance(const InsTransition<Scalar>& T, const Matr
   const auto Pp = P.template middleRows<3>(kPos);
   const auto Pg = P.template middleRows<3>(kGyroBias);
   const auto Pa = P.template middleRows<3>(kAccelBias);
-  M.template middleRows<3>(kAtt).noalias() = T.tt * Pt + T.tg * Pg;
-  RowBlock mv = T.vt * Pt + T.vv * Pv + T.vg * Pg + T.va * Pa;
+  M.template middleRows<3>(kAtt).noalias() = T.tt.lazyProduct(Pt) + T.tg.lazyProduct(Pg);
+  RowBlock mv = T.vt.lazyProduct(Pt) + T.vv.lazyProduct(Pv) + T.vg.lazyProduct(Pg) + T.va.lazyProduct(Pa);
   mv.noalias() += T.vp.asDiagonal() * Pp;
   M.template middleRows<3>(kVel) = mv;
-  RowBlock mp = T.pt * Pt + T.pv * Pv + T.pg * Pg + T.pa * Pa;
+  RowBlock mp = T.pt.lazyProduct(Pt) + T.pv.lazyProduct(Pv) + T.pg.lazyProduct(Pg) + T.pa.lazyProduct(Pa);
   mp.noalias() += T.pp.asDiagonal() * Pp;
   M.template middleRows<3>(kPos) = mp;
   M.template bottomRows<6>() = P.template bottomRows<6>();
@@ -143,11 +146,11 @@ Matrix15<Scalar> propagate_covariance(const InsTransition<Scalar>& T, const Matr
   const auto Mg = M.template middleCols<3>(kGyroBias);
   const auto Ma = M.template middleCols<3>(kAccelBias);
   Matrix15<Scalar> N;
-  N.template middleCols<3>(kAtt).noalias() = Mt * T.tt.transpose() + Mg * T.tg.transpose();
-  ColBlock nv = Mt * T.vt.transpose() + Mv * T.vv.transpose() + Mg * T.vg.transpose() + Ma * T.va.transpose();
+  N.template middleCols<3>(kAtt).noalias() = Mt.lazyProduct(T.tt.transpose()) + Mg.lazyProduct(T.tg.transpose());
+  ColBlock nv = Mt.lazyProduct(T.vt.transpose()) + Mv.lazyProduct(T.vv.transpose()) + Mg.lazyProduct(T.vg.transpose()) + Ma.lazyProduct(T.va.transpose());
   nv.noalias() += Mp * T.vp.asDiagonal();
   N.template middleCols<3>(kVel) = nv;
-  ColBlock np = Mt * T.pt.transpose() + Mv * T.pv.transpose() + Mg * T.pg.transpose() + Ma * T.pa.transpose();
+  ColBlock np = Mt.lazyProduct(T.pt.transpose()) + Mv.lazyProduct(T.pv.transpose()) + Mg.lazyProduct(T.pg.transpose()) + Ma.lazyProduct(T.pa.transpose());
   np.noalias() += Mp * T.pp.asDiagonal();
   N.template middleCols<3>(kPos) = np;
   N.template rightCols<6>() = M.template rightCols<6>();
