@@ -91,9 +91,9 @@ class InsFilter {
   /// The magnetometer's heading only (vector_observations.hpp heading_observation: m_body against
   /// the reference field m_ref, NED; a disturbed field turns the heading, never the tilt).
   UpdateResult<Scalar, 1> update_field_heading(const Vec3& m_body, const Vec3& m_ref, Scalar sigma = Scalar(0));
-  /// The accelerometer as a tilt aid (off in the Estimator's coupled mode by default): the specific
-  /// force f_body against the predicted R^T (a_nav - g), a_nav the acceleration the filter itself
-  /// knows (zero in hover).
+  /// The accelerometer as an optional tilt aid (GPS makes the tilt observable without it; in a
+  /// manoeuvre the specific force is not gravity): f_body against the predicted C(q) (a_nav - g),
+  /// a_nav the acceleration the caller knows (zero in hover).
   UpdateResult<Scalar, 2> update_gravity(const Vec3& f_body, const Vec3& a_nav, Scalar sigma = Scalar(0));
 
   /// A generic linear update of the error state: residual = H x + noise(R).
