@@ -21,7 +21,9 @@ if(HELIEST_FUZZ)
   # the fuzz targets run (their inputs, the CAN library, the filter and Estimator instantiations:
   # HELIEST_FUZZ_COVERAGE), so that the rest of the suite does not run instrumented. The fuzz
   # targets add -fsanitize=fuzzer for libFuzzer's main().
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # Debug information as line tables only: the reports keep their files, lines and inlined frames,
+  # and the instrumented build compiles about a quarter faster than with -g (docs/testing.md).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
   set(HELIEST_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
 endif()
