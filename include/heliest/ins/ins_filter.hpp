@@ -21,6 +21,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "heliest/attitude/gyro_integrator.hpp"
 #include "heliest/attitude/vector_observations.hpp"
@@ -79,7 +80,20 @@ class InsFilter {
   /// rate_out_of_range, specific_force_out_of_range (the state untouched unless ok).
   Status propagate(const Vec3& delta_theta, const Vec3& delta_v, Scalar dt);
 
-  // ---- updates (eqs. I15-I19) --------------------------------------------------------------
+  // ---- updates (eqs. I15-I19, late ones I21) ----------------------------------------------
+
+  /// When a measurement was taken (docs/ins.md, "Late measurements", eq. I21): x, the nominal state
+  /// at its time (the Estimator's step history records it; the biases are the present ones), and
+  /// tau, the seconds from then to the last step. tau = 0 (now()): the present state, an ordinary
+  /// update. A late measurement is fused at its own time: the prior there recovered from the present
+  /// one over tau (Phi and Q_d of the last step's rate and force over tau), updated in Joseph form
+  /// and carried forward; with no update in between and a steady rate and force, exactly the
+  /// measurement fused on time.
+  struct Epoch {
+    State x;
+    Scalar tau = Scalar(0);
+  };
+  Epoch now() const { return Epoch{x_, Scalar(0)}; }
 
   /// GPS position of the antenna (NED from the origin, m). sigma <= 0: config sigma_gps_position.
   UpdateResult<Scalar, 3> update_gps_position(const Vec3& p_antenna, Scalar sigma = Scalar(0));
@@ -96,10 +110,24 @@ class InsFilter {
   /// a_nav the acceleration the caller knows (zero in hover).
   UpdateResult<Scalar, 2> update_gravity(const Vec3& f_body, const Vec3& a_nav, Scalar sigma = Scalar(0));
 
-  /// A generic linear update of the error state: residual = H x + noise(R).
+  /// The same at their own time (Epoch): GPS position with a vertical sigma of its own (<= 0:
+  /// sigma's), a GPS fix of position and velocity in one 6-row update (gate_gps_fix; sigmas <= 0: the
+  /// configured ones), yaw and the magnetometer's heading. Status as the present-time updates, and
+  /// bad_dt for a tau that is negative, not finite, or set before the first propagation.
+  UpdateResult<Scalar, 3> update_gps_position(const Epoch& at, const Vec3& p_antenna, Scalar sigma,
+                                              Scalar sigma_down);
+  UpdateResult<Scalar, 6> update_gps_fix(const Epoch& at, const Vec3& p_antenna, const Vec3& v_antenna,
+                                         Scalar sigma, Scalar sigma_down, Scalar sigma_velocity);
+  UpdateResult<Scalar, 1> update_yaw(const Epoch& at, Scalar yaw, Scalar sigma);
+  UpdateResult<Scalar, 1> update_field_heading(const Epoch& at, const Vec3& m_body, const Vec3& m_ref, Scalar sigma);
+  UpdateResult<Scalar, 2> update_gravity(const Epoch& at, const Vec3& f_body, const Vec3& a_nav, Scalar sigma);
+
+  /// A generic linear update of the error state: residual = H x + noise(R), at the present time or,
+  /// through at.tau, at an earlier one (eq. I21).
   template <int M>
   UpdateResult<Scalar, M> update(const Eigen::Matrix<Scalar, M, 1>& residual, const ins::Jacobian<Scalar, M>& H,
-                                 const Eigen::Matrix<Scalar, M, M>& R, Scalar gate, UpdateCounters& counter);
+                                 const Eigen::Matrix<Scalar, M, M>& R, Scalar gate, UpdateCounters& counter,
+                                 const Epoch* at = nullptr);
 
   // ---- accessors ----------------------------------------------------------------------------
 
@@ -136,7 +164,17 @@ class InsFilter {
   /// A vector model's residual and H (attitude columns) through update().
   template <int M>
   UpdateResult<Scalar, M> update_vector(const VectorObservation<Scalar, M>& o, Scalar sigma, Scalar gate,
-                                        UpdateCounters& counter);
+                                        UpdateCounters& counter, const Epoch& at);
+
+  /// The IMU's noise densities from the settings (eq. I14's inputs).
+  ins::ImuNoise<Scalar> imu_noise() const {
+    ins::ImuNoise<Scalar> n;
+    n.sigma_r = config_.sigma_r;
+    n.sigma_w = config_.sigma_w;
+    n.sigma_q = config_.sigma_q;
+    n.sigma_ab = config_.sigma_accel_bias;
+    return n;
+  }
 
   /// (I - KH) P (I - KH)^T + K R K^T, symmetric.
   static Mat15 joseph_form(const Mat15& P, const Mat15& KH, const Mat15& KRKt) {
@@ -157,6 +195,8 @@ class InsFilter {
   Vec3 prev_dtheta_ = Vec3::Zero(), prev_dv_ = Vec3::Zero();
   bool have_prev_ = false;
   Vec3 last_rate_ = Vec3::Zero();
+  ins::StepLinearisation<Scalar> last_lin_;  // the last step's rate and force (late updates, eq. I21)
+  bool have_lin_ = false;
   bool initialised_ = false;
   InsCounters counters_;
 };
@@ -170,7 +210,7 @@ Status InsFilter<Scalar>::validate(const Config& c) {
   if (!(pos(c.sigma_r) && nonneg(c.sigma_w) && pos(c.sigma_q) && nonneg(c.sigma_accel_bias) &&
         pos(c.sigma_gps_position) && pos(c.sigma_gps_velocity) && pos(c.sigma_heading) && pos(c.sigma_gravity) &&
         pos(c.sigma_field) && is_finite(c.lever_arm) && !std::isnan(c.gate_gps_position) &&
-        !std::isnan(c.gate_gps_velocity) && !std::isnan(c.gate_heading) && !std::isnan(c.gate_gravity) &&
+        !std::isnan(c.gate_gps_velocity) && !std::isnan(c.gate_gps_fix) && !std::isnan(c.gate_heading) && !std::isnan(c.gate_gravity) &&
         !std::isnan(c.gate_field) && pos(c.initial_sigma_attitude) && pos(c.initial_sigma_velocity) &&
         pos(c.initial_sigma_position) && pos(c.initial_sigma_gyro_bias) && pos(c.initial_sigma_accel_bias) &&
         std::isfinite(c.nav.latitude) && std::fabs(c.nav.latitude) <= Scalar(pi / 2) && std::isfinite(c.nav.height) &&
@@ -213,6 +253,7 @@ Status InsFilter<Scalar>::initialise(const State& x0, const Mat15& P0) {
   prev_dtheta_.setZero();
   prev_dv_.setZero();
   last_rate_.setZero();
+  have_lin_ = false;
   initialised_ = true;
   return Status::ok;
 }
@@ -244,19 +285,15 @@ Status InsFilter<Scalar>::propagate(const Vec3& delta_theta, const Vec3& delta_v
   lin.earth_rate = config_.nav.earth_rate();
   lin.gradient = config_.nav.gravity_gradient(x_.p);
   lin.dt = dt;
-  ins::ImuNoise<Scalar> noise;
-  noise.sigma_r = config_.sigma_r;
-  noise.sigma_w = config_.sigma_w;
-  noise.sigma_q = config_.sigma_q;
-  noise.sigma_ab = config_.sigma_accel_bias;
-
   const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
-  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise(lin, noise));  // eq. I13
+  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise(lin, imu_noise()));  // eq. I13
   ins::propagate_nominal(x_, s, config_.nav);                                  // eqs. 10, I5, I6
   prev_dtheta_ = s.dtheta;
   prev_dv_ = s.dv;
   have_prev_ = true;
   last_rate_ = lin.w;
+  last_lin_ = lin;
+  have_lin_ = true;
   ++counters_.propagations;
   return Status::ok;
 }
@@ -266,13 +303,29 @@ template <int M>
 UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M, 1>& residual,
                                                   const ins::Jacobian<Scalar, M>& H,
                                                   const Eigen::Matrix<Scalar, M, M>& R, Scalar gate,
-                                                  UpdateCounters& counter) {
+                                                  UpdateCounters& counter, const Epoch* at) {
   using Gain = Eigen::Matrix<Scalar, ins::kStates, M>;
   UpdateResult<Scalar, M> r;
   r.innovation = residual;
   if (!initialised_) return invalid(r, Status::not_initialised, counter);
   if (!is_finite(residual) || !is_finite(H) || !is_finite(R)) return invalid(r, Status::non_finite_input, counter);
-  const Gain PHt = P_.lazyProduct(H.transpose());
+  const Scalar tau = at ? at->tau : Scalar(0);
+  if (!std::isfinite(tau) || !(tau >= Scalar(0)) || (tau > Scalar(0) && !have_lin_))
+    return invalid(r, Status::bad_dt, counter);
+  // A late measurement (eq. I21): the prior at its time, P_s = Phi^-1 (P - Q_d) Phi^-T, Phi and Q_d
+  // over tau with the last step's rate and force from the attitude and position at that time.
+  const bool late = tau > Scalar(0);
+  ins::StepLinearisation<Scalar> lin = last_lin_;
+  Mat15 prior = P_;
+  if (late) {
+    lin.R0 = at->x.q.body_to_nav();
+    lin.gradient = config_.nav.gravity_gradient(at->x.p);
+    lin.dt = tau;
+    const Mat15 Phi_inv = Eigen::PartialPivLU<Mat15>(ins::ins_transition(lin).dense()).inverse();
+    const Mat15 Q = ins::ins_process_noise(lin, imu_noise());
+    prior = symmetric_part(Mat15(Mat15(Phi_inv.lazyProduct(Mat15(P_ - Q))).lazyProduct(Phi_inv.transpose())));
+  }
+  const Gain PHt = prior.lazyProduct(H.transpose());
   Eigen::LLT<Eigen::Matrix<Scalar, M, M>> llt;  // eq. I15
   if (const Status s = innovation_test(residual, H, PHt, R, gate, r, llt); s == Status::singular_innovation) {
     return invalid(r, s, counter);
@@ -283,9 +336,18 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   }
   // K = P H^T S^-1 (eq. I16), column by column (spd_solve.hpp: no blocked solver, no allocator).
   const Gain K = solve_columns(llt, Eigen::Matrix<Scalar, M, ins::kStates>(PHt.transpose())).transpose();
-  const Vec15 dx = K * residual;
-  // Joseph form (eq. I17), its 15 x 15 products in one function for every M.
-  const Mat15 P = joseph_form(P_, Mat15(K.lazyProduct(H)), Mat15(Gain(K.lazyProduct(R)).lazyProduct(K.transpose())));
+  // Joseph form (eq. I17), its 15 x 15 products in one function for every M; a late one carried
+  // from its time to the present (eqs. I13, I21).
+  Mat15 P = joseph_form(prior, Mat15(K.lazyProduct(H)), Mat15(Gain(K.lazyProduct(R)).lazyProduct(K.transpose())));
+  Vec15 dx = K * residual;
+  if (late) {
+    // Forward from the corrected attitude, as the steps after an on-time update would have gone:
+    // the prior came back along the uncorrected one, the path P was propagated on.
+    lin.R0 = (Quat::from_rotation_vector(Vec3(dx.template segment<3>(ins::kAtt))) * at->x.q).body_to_nav();
+    const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
+    P = ins::propagate_covariance(T, P, ins::ins_process_noise(lin, imu_noise()));
+    dx = T.dense() * dx;
+  }
   const State x = injected(dx);  // eq. I18
   if (!is_finite(P) || !is_finite(x.q.coeffs()) || !is_finite(x.v) || !is_finite(x.p))
     return invalid(r, Status::non_finite_input, counter);
@@ -306,14 +368,24 @@ typename InsFilter<Scalar>::State InsFilter<Scalar>::injected(const Vec15& dx) c
   return x;
 }
 
+// The present-time updates are the late ones at now() (tau = 0: update() takes no Phi).
+
 template <typename Scalar>
 UpdateResult<Scalar, 3> InsFilter<Scalar>::update_gps_position(const Vec3& p_antenna, Scalar sigma) {
+  return update_gps_position(now(), p_antenna, sigma, sigma);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 3> InsFilter<Scalar>::update_gps_position(const Epoch& at, const Vec3& p_antenna, Scalar sigma,
+                                                               Scalar sigma_down) {
   if (!initialised_) return invalid(UpdateResult<Scalar, 3>(), Status::not_initialised, counters_.gps_position);
-  if (!is_finite(p_antenna) || !std::isfinite(sigma))
+  if (!is_finite(p_antenna) || !std::isfinite(sigma) || !std::isfinite(sigma_down))
     return invalid(UpdateResult<Scalar, 3>(), Status::non_finite_input, counters_.gps_position);
-  const auto m = ins::gps_position_model(x_, config_.lever_arm, p_antenna);
-  const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_gps_position;
-  return update<3>(m.residual, m.H, Mat3::Identity() * (s * s), config_.gate_gps_position, counters_.gps_position);
+  const auto m = ins::gps_position_model(at.x, config_.lever_arm, p_antenna);
+  const Scalar sh = sigma > Scalar(0) ? sigma : config_.sigma_gps_position;
+  const Scalar sd = sigma_down > Scalar(0) ? sigma_down : sh;
+  const Mat3 R = Vec3(sh * sh, sh * sh, sd * sd).asDiagonal();
+  return update<3>(m.residual, m.H, R, config_.gate_gps_position, counters_.gps_position, &at);
 }
 
 template <typename Scalar>
@@ -326,52 +398,92 @@ UpdateResult<Scalar, 3> InsFilter<Scalar>::update_gps_velocity(const Vec3& v_ant
   return update<3>(m.residual, m.H, Mat3::Identity() * (s * s), config_.gate_gps_velocity, counters_.gps_velocity);
 }
 
+// Position and velocity rows stacked (I19a, I19b): one gate on their 6-dof NIS, counted on gps_position.
+template <typename Scalar>
+UpdateResult<Scalar, 6> InsFilter<Scalar>::update_gps_fix(const Epoch& at, const Vec3& p_antenna, const Vec3& v_antenna,
+                                                          Scalar sigma, Scalar sigma_down, Scalar sigma_velocity) {
+  using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
+  if (!initialised_) return invalid(UpdateResult<Scalar, 6>(), Status::not_initialised, counters_.gps_position);
+  if (!is_finite(p_antenna) || !is_finite(v_antenna) || !std::isfinite(sigma) || !std::isfinite(sigma_down) ||
+      !std::isfinite(sigma_velocity))
+    return invalid(UpdateResult<Scalar, 6>(), Status::non_finite_input, counters_.gps_position);
+  const auto mp = ins::gps_position_model(at.x, config_.lever_arm, p_antenna);
+  const auto mv = ins::gps_velocity_model(at.x, config_.lever_arm, last_rate_, v_antenna);
+  Eigen::Matrix<Scalar, 6, 1> residual;
+  residual << mp.residual, mv.residual;
+  ins::Jacobian<Scalar, 6> H;
+  H << mp.H, mv.H;
+  const Scalar sh = sigma > Scalar(0) ? sigma : config_.sigma_gps_position;
+  const Scalar sd = sigma_down > Scalar(0) ? sigma_down : sh;
+  const Scalar sv = sigma_velocity > Scalar(0) ? sigma_velocity : config_.sigma_gps_velocity;
+  Eigen::Matrix<Scalar, 6, 1> d;
+  d << sh * sh, sh * sh, sd * sd, sv * sv, sv * sv, sv * sv;
+  return update<6>(residual, H, Mat6(d.asDiagonal()), config_.gate_gps_fix, counters_.gps_position, &at);
+}
+
 template <typename Scalar>
 UpdateResult<Scalar, 1> InsFilter<Scalar>::update_yaw(Scalar yaw, Scalar sigma) {
+  return update_yaw(now(), yaw, sigma);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 1> InsFilter<Scalar>::update_yaw(const Epoch& at, Scalar yaw, Scalar sigma) {
   if (!initialised_) return invalid(UpdateResult<Scalar, 1>(), Status::not_initialised, counters_.heading);
   if (!std::isfinite(yaw) || !std::isfinite(sigma))
     return invalid(UpdateResult<Scalar, 1>(), Status::non_finite_input, counters_.heading);
-  const Mat3 Rb = x_.q.body_to_nav();
+  const Mat3 Rb = at.x.q.body_to_nav();
   if (!(std::hypot(Rb(0, 0), Rb(1, 0)) > std::sin(config_.euler_singularity_margin)))
     return invalid(UpdateResult<Scalar, 1>(), Status::euler_singular, counters_.heading);
-  const auto m = ins::yaw_model(x_, yaw);
+  const auto m = ins::yaw_model(at.x, yaw);
   const Scalar s = sigma > Scalar(0) ? sigma : config_.sigma_heading;
   return update<1>(m.residual, m.H, Eigen::Matrix<Scalar, 1, 1>::Constant(s * s), config_.gate_heading,
-                   counters_.heading);
+                   counters_.heading, &at);
 }
 
 template <typename Scalar>
 template <int M>
 UpdateResult<Scalar, M> InsFilter<Scalar>::update_vector(const VectorObservation<Scalar, M>& o, Scalar sigma,
-                                                         Scalar gate, UpdateCounters& counter) {
+                                                         Scalar gate, UpdateCounters& counter, const Epoch& at) {
   if (o.status != Status::ok) return invalid(UpdateResult<Scalar, M>(), o.status, counter);
   ins::Jacobian<Scalar, M> H = ins::Jacobian<Scalar, M>::Zero();
   H.template middleCols<3>(ins::kAtt) = o.H;
   const Scalar s = sigma * o.noise_scale;
-  return update<M>(o.residual, H, Eigen::Matrix<Scalar, M, M>::Identity() * (s * s), gate, counter);
+  return update<M>(o.residual, H, Eigen::Matrix<Scalar, M, M>::Identity() * (s * s), gate, counter, &at);
 }
 
 template <typename Scalar>
 UpdateResult<Scalar, 1> InsFilter<Scalar>::update_field_heading(const Vec3& m_body, const Vec3& m_ref, Scalar sigma) {
+  return update_field_heading(now(), m_body, m_ref, sigma);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 1> InsFilter<Scalar>::update_field_heading(const Epoch& at, const Vec3& m_body, const Vec3& m_ref,
+                                                                Scalar sigma) {
   if (!initialised_) return invalid(UpdateResult<Scalar, 1>(), Status::not_initialised, counters_.field);
   if (!is_finite(m_body) || !is_finite(m_ref) || !std::isfinite(sigma))
     return invalid(UpdateResult<Scalar, 1>(), Status::non_finite_input, counters_.field);
-  auto o = heading_observation(x_.q, m_body, m_ref, vector_sensor_min_fraction<Scalar>());
+  auto o = heading_observation(at.x.q, m_body, m_ref, vector_sensor_min_fraction<Scalar>());
   if (o.status == Status::ok && !(m_body.norm() >= config_.min_field_ratio * m_ref.norm()))
     o.status = Status::degenerate_vector;
-  return update_vector<1>(o, sigma > Scalar(0) ? sigma : config_.sigma_field, config_.gate_field, counters_.field);
+  return update_vector<1>(o, sigma > Scalar(0) ? sigma : config_.sigma_field, config_.gate_field, counters_.field, at);
+}
+
+template <typename Scalar>
+UpdateResult<Scalar, 2> InsFilter<Scalar>::update_gravity(const Vec3& f_body, const Vec3& a_nav, Scalar sigma) {
+  return update_gravity(now(), f_body, a_nav, sigma);
 }
 
 // The accelerometer's direction against f_n = a_nav - g_n(p) (eq. I19c), the attitude filter's model.
 template <typename Scalar>
-UpdateResult<Scalar, 2> InsFilter<Scalar>::update_gravity(const Vec3& f_body, const Vec3& a_nav, Scalar sigma) {
+UpdateResult<Scalar, 2> InsFilter<Scalar>::update_gravity(const Epoch& at, const Vec3& f_body, const Vec3& a_nav,
+                                                          Scalar sigma) {
   if (!initialised_) return invalid(UpdateResult<Scalar, 2>(), Status::not_initialised, counters_.gravity);
   if (!is_finite(f_body) || !is_finite(a_nav) || !std::isfinite(sigma))
     return invalid(UpdateResult<Scalar, 2>(), Status::non_finite_input, counters_.gravity);
-  const Vec3 f_nav = a_nav - config_.nav.gravity(x_.p);
-  const auto o = direction_observation(x_.q, f_nav, f_body, config_.min_specific_force, config_.min_specific_force);
+  const Vec3 f_nav = a_nav - config_.nav.gravity(at.x.p);
+  const auto o = direction_observation(at.x.q, f_nav, f_body, config_.min_specific_force, config_.min_specific_force);
   return update_vector<2>(o, sigma > Scalar(0) ? sigma : config_.sigma_gravity, config_.gate_gravity,
-                          counters_.gravity);
+                          counters_.gravity, at);
 }
 
 #ifdef HELIEST_EXTERN_TEMPLATES

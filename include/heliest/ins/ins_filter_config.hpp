@@ -29,6 +29,7 @@ struct InsFilterConfig {
   // Gates: NIS thresholds (chi-square, 99.9 %); <= 0 accepts everything.
   Scalar gate_gps_position = Scalar(chi_square_999[3]);
   Scalar gate_gps_velocity = Scalar(chi_square_999[3]);
+  Scalar gate_gps_fix = Scalar(chi_square_999[6]);  ///< position and velocity in one update (6 dof)
   Scalar gate_heading = Scalar(chi_square_999[1]);
   Scalar gate_gravity = Scalar(chi_square_999[2]);
   Scalar gate_field = Scalar(chi_square_999[1]);
