@@ -88,6 +88,14 @@ const Spec kSpecs[] = {
        return parse_feedback(v, o.scenario.feedback) ||
               fail(e, k, v, "one of truth, sensors, estimator, dead_reckoning");
      }},
+    {"filter", "MODE", kEstimator,
+     "the Estimator's filters when its settings are matched to the sensors: decoupled (the paper's, default) or "
+     "coupled (one GPS-aided inertial filter); a --config file sets its own",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       for (const heliest::FilterMode m : {heliest::FilterMode::decoupled, heliest::FilterMode::coupled})
+         if (v == heliest::to_string(m)) return o.scenario.filter = m, true;
+       return fail(e, k, v, "one of decoupled, coupled");
+     }},
     {"align", "HOW", kRun,
      "estimator start: sensors (aligns from the first samples, default) or truth (filters and dead reckoning "
      "start at the true state)",

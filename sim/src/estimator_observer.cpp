@@ -28,6 +28,9 @@ heliest::EstimatorConfig<double> estimator_config(const SensorConfig& s) {
   c.attitude_sensor_period_us = heliest::from_seconds(1.0 / std::max(s.inclinometer_rate, s.compass_rate));
   c.gps_period_us = heliest::from_seconds(1.0 / s.gps_rate);
   c.translation.gps_period = 1.0 / s.gps_rate;
+  // The coupled mode's world is the simulator's: a flat Earth of constant gravity that does not turn.
+  c.coupled.nav.flat_gravity = heliest::g0;
+  c.coupled.nav.earth_rotation = false;
   return c;
 }
 

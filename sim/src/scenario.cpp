@@ -125,7 +125,10 @@ std::string validate(const ScenarioConfig& c) {
 }
 
 heliest::EstimatorConfig<double> estimator_settings(const ScenarioConfig& c) {
-  return c.estimator ? *c.estimator : estimator_config(c.sensors, c.alignment);
+  if (c.estimator) return *c.estimator;
+  heliest::EstimatorConfig<double> e = estimator_config(c.sensors, c.alignment);
+  e.filter = c.filter;
+  return e;
 }
 
 ScenarioRunner::ScenarioRunner(const Model& m, const ScenarioConfig& c) : m_(m), c_(c) {}

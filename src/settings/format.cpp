@@ -60,6 +60,7 @@ std::string format_value(const Key& k, const Settings& s_in) {
         else if constexpr (std::is_same_v<T, Eigen::Matrix3d>)
           return "[" + row(v, 0) + ", " + row(v, 1) + ", " + row(v, 2) + "]";
         else if constexpr (std::is_same_v<T, std::string>) return quoted(v);
+        else if constexpr (std::is_same_v<T, FilterMode>) return quoted(to_string(v));
         else return std::to_string(v);  // the integers
       },
       k.ref);

@@ -17,6 +17,7 @@ namespace {
 #define VEC3(path) HELIEST_REF(Vec3Ref, path)
 #define MAT3(path) HELIEST_REF(Mat3Ref, path)
 #define STRING(path) HELIEST_REF(StringRef, path)
+#define FILTER(path) HELIEST_REF(FilterRef, path)
 
 constexpr const char* kGate = "NIS threshold; <= 0 accepts every sample; not NaN";
 constexpr const char* kRotation =
@@ -190,6 +191,25 @@ std::vector<Key> make_keys() {
        "> 0, finite", "a field sample is consistent when its strength is this close to the reference's (fraction)"},
       {"estimator", "recovery_dip_tolerance", Part::estimator, REAL(estimator.recovery_dip_tolerance), "rad",
        "> 0, finite", "and its dip against the accelerometer's vertical this close to the reference dip", d, "deg"},
+      {"estimator", "filter", Part::estimator, FILTER(estimator.filter), "", "\"decoupled\" or \"coupled\"",
+       "the paper's decoupled attitude and translational filters, or one coupled GPS-aided inertial filter ([coupled])"},
+      // ---- [coupled]: CoupledSettings, the coupled filter's own (the rest it shares with the two filters)
+      {"coupled", "sigma_accel_bias", Part::estimator, REAL(estimator.coupled.sigma_accel_bias), "m/s^2/sqrt(s)",
+       ">= 0, finite", "accelerometer bias random walk; 0 holds the bias constant"},
+      {"coupled", "initial_sigma_accel_bias", Part::estimator, REAL(estimator.coupled.initial_sigma_accel_bias), "m/s^2",
+       "> 0, finite", "the accelerometer bias's sigma per axis at the start"},
+      {"coupled", "lever_arm", Part::estimator, VEC3(estimator.coupled.lever_arm), "m", "3 finite numbers",
+       "the GPS antenna in body axes from the IMU"},
+      {"coupled", "latitude", Part::estimator, REAL(estimator.coupled.nav.latitude), "rad", "-pi/2 .. pi/2",
+       "geodetic latitude of the navigation frame's origin (gravity, the Earth's rate)", d, "deg"},
+      {"coupled", "height", Part::estimator, REAL(estimator.coupled.nav.height), "m", "finite",
+       "ellipsoidal height of the origin"},
+      {"coupled", "earth_rotation", Part::estimator, BOOL(estimator.coupled.nav.earth_rotation), "", "true or false",
+       "the Earth turns (15 deg/h, Coriolis); false: a non-rotating Earth"},
+      {"coupled", "flat_gravity", Part::estimator, REAL(estimator.coupled.nav.flat_gravity), "m/s^2",
+       ">= 0, finite; 0: WGS-84 normal gravity", "> 0: a flat Earth with this gravity straight down (a simulator's world)"},
+      {"coupled", "tilt_aid", Part::estimator, BOOL(estimator.coupled.tilt_aid), "", "true or false",
+       "fuse the tilt sensor (inclinometers or accelerometer windows) as an aid; off: counted unused"},
   };
   // ---- [health.*]: SensorHealthConfig per aiding sensor (checked by validate(EstimatorConfig))
   struct Health {
@@ -234,6 +254,7 @@ std::vector<Key> make_keys() {
 #undef VEC3
 #undef MAT3
 #undef STRING
+#undef FILTER
 
 }  // namespace
 

@@ -22,7 +22,8 @@ using BoolRef = bool& (*)(Settings&);
 using Vec3Ref = Eigen::Vector3d& (*)(Settings&);
 using Mat3Ref = Eigen::Matrix3d& (*)(Settings&);
 using StringRef = std::string& (*)(Settings&);
-using Ref = std::variant<RealRef, TimeRef, U16Ref, U32Ref, BoolRef, Vec3Ref, Mat3Ref, StringRef>;
+using FilterRef = FilterMode& (*)(Settings&);
+using Ref = std::variant<RealRef, TimeRef, U16Ref, U32Ref, BoolRef, Vec3Ref, Mat3Ref, StringRef, FilterRef>;
 
 struct Key {
   const char* table;  ///< dotted TOML table: "attitude", "health.gps"

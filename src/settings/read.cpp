@@ -203,6 +203,13 @@ bool assign(const Key& k, const toml::node& n, Settings& s, std::string& why) {
         } else if constexpr (std::is_same_v<T, std::string>) {
           if (const auto* str = n.as_string()) return v = str->get(), true;
           return why = std::string("expected a string, got ") + type_name(n), false;
+        } else if constexpr (std::is_same_v<T, FilterMode>) {
+          const auto* str = n.as_string();
+          for (const FilterMode m : {FilterMode::decoupled, FilterMode::coupled})
+            if (str && str->get() == to_string(m)) return v = m, true;
+          return why = std::string("expected \"decoupled\" or \"coupled\", got ") +
+                       (str ? "\"" + str->get() + "\"" : std::string(type_name(n))),
+                 false;
         } else if constexpr (std::is_same_v<T, TimeUs>) {
           if (n.is_floating_point())
             return why = "expected an integer number of microseconds, got a float (no decimal point or exponent)",

@@ -463,7 +463,7 @@ TYPED_TEST(VectorUpdates, EulerUpdatesRefuseTheSingularityInsideTheMargin) {
     }
   }
   // The status-name table is complete: every enumerator up to the last has its own sentence.
-  for (int k = 0; k <= int(Status::euler_singular); ++k)
+  for (int k = 0; k <= int(Status::not_used); ++k)
     EXPECT_STRNE(to_string(Status(k)), "unknown status") << k;
 }
 

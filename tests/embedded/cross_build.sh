@@ -32,9 +32,10 @@ cpu=(-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb)
 # compiled out (HELIEST_NO_REST_DETECTION, 2.4 KiB; this firmware's loop, the paper's sensors in
 # flight, never enables it) and -fno-math-errno (no errno on this target): 65 300 B. The tilt
 # low-pass (HELIEST_NO_TILT_LOWPASS, 1.4 KiB and 80 B of RAM; for raw accelerometers, not the
-# paper's inclinometers) likewise.
+# paper's inclinometers) likewise, and the coupled mode of issue 14 (HELIEST_NO_COUPLED: the 15-state
+# filter does not fit the 172 B left until issue 15 wins flash back).
 flags=("${cpu[@]}" -Os -flto -fno-math-errno -std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections
-       -fdata-sections -DNDEBUG -DHELIEST_NO_REST_DETECTION -DHELIEST_NO_TILT_LOWPASS -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion -Wno-error=double-promotion
+       -fdata-sections -DNDEBUG -DHELIEST_NO_REST_DETECTION -DHELIEST_NO_TILT_LOWPASS -DHELIEST_NO_COUPLED -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion -Wno-error=double-promotion
        -I"$src" -I"$inc" -isystem "$eigen")
 for tu in firmware startup; do
   "$cxx" "${flags[@]}" -c "$src/$tu.cpp" -o "$out/$tu.o" 2> "$out/$tu.warnings" || { cat "$out/$tu.warnings" >&2; exit 1; }

@@ -12,3 +12,5 @@ target_include_directories(test_estimator_parts PRIVATE ${PROJECT_SOURCE_DIR}/sr
 heliest_add_test(test_estimator_raw SOURCES test_raw_inputs.cpp)
 # Tilt without a heading source, a late heading, recovery from large errors (issue 13).
 heliest_add_test(test_estimator_recovery SOURCES test_estimator_recovery.cpp test_tilt_lowpass.cpp)
+# The coupled mode (issue 14): the loop around the 15-state filter.
+heliest_add_test(test_estimator_coupled SOURCES test_estimator_coupled.cpp)

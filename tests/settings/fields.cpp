@@ -21,6 +21,8 @@ bool same(const Field& f, const Settings& a, const Settings& b) {
     case Kind::mat3: return std::memcmp(static_cast<Eigen::Matrix3d*>(pa)->data(),
                                         static_cast<Eigen::Matrix3d*>(pb)->data(), 9 * sizeof(double)) == 0;
     case Kind::string: return *static_cast<std::string*>(pa) == *static_cast<std::string*>(pb);
+    case Kind::filter:
+      return *static_cast<heliest::FilterMode*>(pa) == *static_cast<heliest::FilterMode*>(pb);
   }
   return false;
 }

@@ -15,7 +15,7 @@ namespace settings_test {
 
 using heliest::settings::Settings;
 
-enum class Kind { real, time_us, u16, u32, boolean, vec3, mat3, string };
+enum class Kind { real, time_us, u16, u32, boolean, vec3, mat3, string, filter };
 
 struct Field {
   const char* table;
@@ -101,6 +101,15 @@ inline const std::vector<Field>& fields() {
       F("estimator", "recovery_gravity_tolerance", real, estimator.recovery_gravity_tolerance),
       F("estimator", "recovery_field_tolerance", real, estimator.recovery_field_tolerance),
       F("estimator", "recovery_dip_tolerance", real, estimator.recovery_dip_tolerance),
+      F("estimator", "filter", filter, estimator.filter),
+      F("coupled", "sigma_accel_bias", real, estimator.coupled.sigma_accel_bias),
+      F("coupled", "initial_sigma_accel_bias", real, estimator.coupled.initial_sigma_accel_bias),
+      F("coupled", "lever_arm", vec3, estimator.coupled.lever_arm),
+      F("coupled", "latitude", real, estimator.coupled.nav.latitude),
+      F("coupled", "height", real, estimator.coupled.nav.height),
+      F("coupled", "earth_rotation", boolean, estimator.coupled.nav.earth_rotation),
+      F("coupled", "flat_gravity", real, estimator.coupled.nav.flat_gravity),
+      F("coupled", "tilt_aid", boolean, estimator.coupled.tilt_aid),
       F("health.inclinometer", "fail_after_gated", u16, estimator.inclinometer_health.fail_after_gated),
       F("health.inclinometer", "recover_after", u16, estimator.inclinometer_health.recover_after),
       F("health.inclinometer", "stuck_after", u16, estimator.inclinometer_health.stuck_after),

@@ -120,6 +120,7 @@ std::string changed_literal(const Field& f, const hs::Settings& d) {
     case Kind::boolean: return *static_cast<bool*>(p) ? "false" : "true";
     case Kind::vec3: return "[0.125, -0.25, 0.5]";
     case Kind::string: return "\"wmm2025\"";  // the one model besides the default "none"
+    case Kind::filter: return "\"coupled\"";  // the one mode besides the default
     case Kind::mat3:
       return std::string(f.name) == "rotation" ? "[[0, -1, 0], [1, 0, 0], [0, 0, 1]]"  // 90 deg about z
                                                : "[[1.25, 0.125, 0], [0.125, 0.75, 0], [0, 0, 1]]";
@@ -146,6 +147,7 @@ void apply_changed(const Field& f, hs::Settings& expected) {
     case Kind::boolean: *static_cast<bool*>(p) = !*static_cast<bool*>(p); break;
     case Kind::vec3: *static_cast<Eigen::Vector3d*>(p) = Eigen::Vector3d(0.125, -0.25, 0.5); break;
     case Kind::string: *static_cast<std::string*>(p) = "wmm2025"; break;
+    case Kind::filter: *static_cast<heliest::FilterMode*>(p) = heliest::FilterMode::coupled; break;
     case Kind::mat3: {
       Eigen::Matrix3d m;
       if (std::string(f.name) == "rotation") m << 0, -1, 0, 1, 0, 0, 0, 0, 1;
@@ -195,7 +197,10 @@ TEST(SettingsRoundTrip, EveryStructMemberHasAKey) {
   // its date) and the rest detector's four (rest_*).
   EXPECT_EQ(member_count<heliest::settings::MagneticModelSettings>(), 2U);
   EXPECT_EQ(member_count<heliest::RestDetectorConfig<double>>(), 4U);
-  EXPECT_EQ(member_count<heliest::EstimatorConfig<double>>(), 2 + 3 + 1 + count("estimator") - 2 - 4);
+  // The [coupled] table: CoupledSettings, whose NavFrame (its four members) is one member.
+  EXPECT_EQ(member_count<heliest::ins::NavFrame<double>>(), 4U);
+  EXPECT_EQ(member_count<heliest::CoupledSettings<double>>(), count("coupled") - 4 + 1);
+  EXPECT_EQ(member_count<heliest::EstimatorConfig<double>>(), 2 + 3 + 1 + 1 + count("estimator") - 2 - 4);
   EXPECT_EQ(member_count<heliest::io::SensorFrames>(), count("imu") + count("magnetometer"));
   // And the printed file holds no key the test's list lacks.
   std::istringstream lines(hs::write_toml(hs::Settings()));

@@ -28,6 +28,8 @@ enum class Status : std::uint8_t {
   degenerate_vector,    ///< a sensor vector is zero, or points where its angles are undefined
   euler_singular,       ///< the attitude is within the configured angle of pitch +-90 deg, where roll and
                         ///< yaw are one rotation: an Euler-angle measurement cannot be used; state unchanged
+  not_used,             ///< the configured mode does not fuse this sensor (the tilt sensor in the coupled mode
+                        ///< without its aid): counted, state unchanged
 };
 
 constexpr const char* to_string(Status s) {
@@ -53,6 +55,7 @@ constexpr const char* to_string(Status s) {
     case Status::bad_time: return "time tag out of range";
     case Status::degenerate_vector: return "sensor vector zero or in a direction without defined angles";
     case Status::euler_singular: return "attitude too near pitch +-90 deg for an Euler-angle measurement";
+    case Status::not_used: return "the configured mode does not fuse this sensor";
   }
   return "unknown status";
 }

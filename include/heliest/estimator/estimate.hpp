@@ -33,7 +33,8 @@ struct SensorStatus {
   std::uint32_t stale = 0;         ///< older than the latency the estimator can reach back
   std::uint32_t out_of_order = 0;  ///< time tag not after the previous sample's: duplicate or reordered
   std::uint32_t late = 0;          ///< of the fused: after later IMU steps (through the history)
-  std::uint32_t unused = 0;        ///< arrived before the estimator could use it (not aligned yet)
+  std::uint32_t unused = 0;        ///< arrived before the estimator could use it (not aligned yet), or of a
+                                   ///< sensor the mode does not fuse (Status::not_used)
   std::uint32_t saturated = 0;     ///< IMU: a gyro or accelerometer axis at or beyond its range (lost sample)
   std::uint32_t isolated = 0;      ///< passed the gate while the sensor was failed: tested, not fused
   std::uint32_t stuck = 0;         ///< repeated a stuck value: not fused
@@ -60,7 +61,7 @@ struct SensorStatus {
 enum class EstimatorMode : std::uint8_t {
   waiting_for_attitude,  ///< needs one inclinometer and one compass sample to align
   waiting_for_position,  ///< attitude running; needs a GPS fix to start the translational filter
-  navigating,            ///< both filters running
+  navigating,            ///< both filters running (the coupled mode: the coupled filter)
 };
 
 /// Health flags (bit set = condition present). Two words: Estimate::flags_now holds the conditions
@@ -113,6 +114,7 @@ struct Estimate {
   Euler<Scalar> euler;                   ///< roll, pitch, yaw (rad)
   Vector3<Scalar> rate = Vector3<Scalar>::Zero();       ///< bias-corrected body rate, rad/s
   Vector3<Scalar> gyro_bias = Vector3<Scalar>::Zero();  ///< rad/s
+  Vector3<Scalar> accel_bias = Vector3<Scalar>::Zero(); ///< m/s^2, body axes (the coupled mode's; 0 in the decoupled)
   Vector3<Scalar> position = Vector3<Scalar>::Zero();   ///< m, NED about the origin
   Vector3<Scalar> velocity = Vector3<Scalar>::Zero();   ///< m/s, NED
   Vector6<Scalar> attitude_variance = Vector6<Scalar>::Zero();     ///< diag P: delta-theta (rad^2), delta-b ((rad/s)^2)

@@ -41,6 +41,9 @@
 #include "heliest/estimator/tilt_lowpass.hpp"
 #include "heliest/estimator/vector_average.hpp"
 #include "heliest/translation/translation_filter.hpp"
+#ifndef HELIEST_NO_COUPLED  // a flash-limited build's switch (estimator_config.hpp)
+#include "heliest/estimator/coupled_aiding.hpp"
+#endif
 
 namespace heliest {
 
@@ -68,12 +71,18 @@ class Estimator {
   /// IMU has reached is fused in time order; the estimate is published with timeouts against now.
   const Estimate<Scalar>& step(TimeUs now);
 
-  /// Skips the alignment: starts both filters and dead reckoning at a known state.
+  /// Skips the alignment: starts the mode's filters and dead reckoning at a known state.
   Status initialise(const Quat& q0, const Vec3& r0, const Vec3& u0 = Vec3::Zero());
 
   const Estimate<Scalar>& estimate() const { return estimate_; }
+  /// The decoupled mode's filters. In the coupled mode the attitude filter runs from the alignment
+  /// to the first GPS fix, which starts the coupled filter from it; the translational filter does not run.
   const AttitudeFilter<Scalar>& attitude_filter() const { return attitude_; }
   const TranslationFilter<Scalar>& translation_filter() const { return translation_; }
+#ifndef HELIEST_NO_COUPLED
+  /// The coupled mode's filter (initialised from the first GPS fix after the alignment).
+  const InsFilter<Scalar>& coupled_filter() const { return ins_; }
+#endif
   const DeadReckoning<Scalar>& dead_reckoning() const { return dr_; }
   const Config& config() const { return config_; }
   EstimatorMode mode() const { return mode_; }
@@ -204,6 +213,35 @@ class Estimator {
 
   void check_integrity();
 
+  // ---- the coupled mode (estimator_coupled.hpp; stubs where HELIEST_NO_COUPLED compiles it out)
+
+  /// The coupled filter is navigating (the coupled mode after its first GPS fix).
+  bool coupled_navigating() const;
+  /// The base step of the coupled filter (and dead reckoning).
+  Status propagate_coupled(const Vec3& dtheta, const Vec3& dvel, bool rates, Scalar dt);
+  /// The step history's record of the step just taken, of whichever filters navigate.
+  void record_step(TimeUs t, Scalar dt);
+  /// The attitude now: the coupled filter's when it navigates, else the attitude filter's.
+  Quat current_attitude() const;
+  /// The coupled mode's first fix: the coupled filter from the attitude filter and the fix, with the
+  /// velocity u0 and the position and velocity variances d start_translation() worked out.
+  Status start_coupled(const GpsSample<Scalar>& s, const Vec3& u0, const Vector6<Scalar>& d);
+  /// The vehicle's acceleration, fix to fix, from the aided velocity u_fix (variance var_u per axis)
+  /// at t: what a tilt sensor reads beside gravity.
+  void observe_gps_velocity(TimeUs t, const Vec3& u_fix, Scalar var_u);
+  /// A fix of the coupled mode at its time (inside step j back), through the health machine.
+  void fuse_gps_coupled(const GpsSample<Scalar>& s, long j);
+  /// An attitude sensor's update of the coupled filter at time t (the tilt sensor only as an aid).
+  template <typename Update>
+  void fuse_coupled(Sensor k, TimeUs t, const Update& update);
+  /// Re-opens the coupled filter's attitude (and, translation_too, its velocity and position) to the
+  /// start's covariance, its heading unobserved unless aligned.
+  void reopen_coupled(bool translation_too);
+  /// The coupled filter's integrity (integrity_guard.hpp); false when it was lost.
+  bool guard_coupled();
+  /// The coupled filter's state into the Estimate.
+  void publish_coupled();
+
   // ---- accounting and the published estimate
 
   SensorStatus& status(Sensor k) { return sensors_[index(k)]; }
@@ -215,6 +253,10 @@ class Estimator {
   Status config_status_ = Status::ok;
   AttitudeFilter<Scalar> attitude_;
   TranslationFilter<Scalar> translation_;
+#ifndef HELIEST_NO_COUPLED
+  CoupledAiding<Scalar> ins_;
+  Vec3 coupled_velocity_before_ = Vec3::Zero();  // the coupled filter's velocity before the step (its acceleration)
+#endif
   DeadReckoning<Scalar> dr_;
   InputQueues<Scalar, ImuCapacity, AidingCapacity> inputs_;
   StepHistory<Scalar, HistoryLength> history_;
@@ -268,6 +310,7 @@ class Estimator {
 #include "heliest/estimator/estimator_fusion.hpp"
 #include "heliest/estimator/estimator_vectors.hpp"
 #include "heliest/estimator/estimator_recovery.hpp"
+#include "heliest/estimator/estimator_coupled.hpp"
 
 #ifdef HELIEST_EXTERN_TEMPLATES
 namespace heliest {

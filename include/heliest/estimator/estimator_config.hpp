@@ -1,6 +1,7 @@
 #pragma once
 // Settings of the Estimator loop, in one plain struct; the two filters keep their own structs.
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -11,7 +12,9 @@
 #include "heliest/common/time.hpp"
 #include "heliest/estimator/recovery_monitor.hpp"
 #include "heliest/estimator/rest_detector.hpp"
+#include "heliest/ins/normal_gravity.hpp"
 #include "heliest/math/types.hpp"
+#include "heliest/ins/ins_filter_config.hpp"
 #include "heliest/translation/translation_filter_config.hpp"
 
 namespace heliest {
@@ -29,10 +32,43 @@ struct SensorHealthConfig {
   std::uint16_t stuck_after = 0;
 };
 
+/// Which filters navigate once the Estimator has aligned and has a GPS fix (docs/estimator.md,
+/// "Two modes").
+enum class FilterMode : std::uint8_t {
+  decoupled,  ///< the paper's: the attitude filter, then the translational filter on its attitude
+  coupled,    ///< one 15-state GPS-aided inertial filter (ins/ins_filter.hpp, docs/ins.md)
+};
+
+/// The settings files' names of the modes.
+constexpr const char* to_string(FilterMode m) { return m == FilterMode::coupled ? "coupled" : "decoupled"; }
+
+/// The coupled filter's own settings; everything the two modes share (the IMU's noise, the
+/// aiding sensors' sigmas and gates, the start's sigmas) is the decoupled filters' (coupled_config()).
+template <typename Scalar>
+struct CoupledSettings {
+  Scalar sigma_accel_bias = Scalar(1e-4);          ///< m/s^3/sqrt(Hz), the accelerometer bias's random walk
+  Scalar initial_sigma_accel_bias = Scalar(0.1);   ///< m/s^2 per axis
+  /// The GPS antenna in body axes from the IMU, m (the decoupled filters take the fix at the IMU).
+  Vector3<Scalar> lever_arm = Vector3<Scalar>::Zero();
+  /// The navigation frame's origin on the Earth, its rotation (on: the paper's quartz gyros sense the
+  /// Earth's 15 deg/h) and gravity (normal_gravity.hpp; flat_gravity > 0: a simulator's flat Earth).
+  ins::NavFrame<Scalar> nav;
+  /// Fuse the tilt sensor (inclinometers, or the accelerometer's windows) as an aid: off, since GPS
+  /// makes the tilt observable and the specific force is not gravity in a manoeuvre.
+  bool tilt_aid = false;
+};
+
 template <typename Scalar>
 struct EstimatorConfig {
   AttitudeFilterConfig<Scalar> attitude;
   TranslationFilterConfig<Scalar> translation;
+  /// The paper's decoupled filters, or the coupled one (settings in `coupled`). A build that defines
+  /// HELIEST_NO_COUPLED (the Cortex-M4F firmware's flash) compiles the coupled mode out and refuses
+  /// it (bad_noise).
+  FilterMode filter = FilterMode::decoupled;
+#ifndef HELIEST_NO_COUPLED
+  CoupledSettings<Scalar> coupled;
+#endif
 
   // Rates. The paper gives none; these are the C-MIGITS's (100 Hz increments, 1 Hz GPS) and a 10 Hz
   // compass and inclinometers. The IMU drives the base step; the others are fused when due.
@@ -135,6 +171,32 @@ struct EstimatorConfig {
   bool check_integrity = true;
 };
 
+/// The coupled filter's settings: its own (c.coupled) and those it shares with the decoupled filters
+/// (the IMU's noise and limits, the aiding sensors' sigmas and gates, the start's sigmas).
+#ifndef HELIEST_NO_COUPLED
+template <typename Scalar>
+InsFilterConfig<Scalar> coupled_config(const EstimatorConfig<Scalar>& c) {
+  InsFilterConfig<Scalar> f;
+  const auto& a = c.attitude;
+  const auto& t = c.translation;
+  f.sigma_r = a.sigma_r, f.sigma_w = a.sigma_w, f.sigma_q = t.sigma_q;
+  f.sigma_accel_bias = c.coupled.sigma_accel_bias;
+  f.sigma_gps_position = t.sigma_gps;
+  f.sigma_heading = a.sigma_compass, f.sigma_gravity = a.sigma_gravity, f.sigma_field = a.sigma_field;
+  f.lever_arm = c.coupled.lever_arm;
+  f.gate_gps_position = t.gate_gps, f.gate_gps_fix = t.gate_gps_with_velocity;
+  f.gate_heading = a.gate_compass, f.gate_gravity = a.gate_gravity, f.gate_field = a.gate_field_heading;
+  f.initial_sigma_attitude = a.initial_sigma_attitude, f.initial_sigma_gyro_bias = a.initial_sigma_bias;
+  f.initial_sigma_position = t.initial_sigma_position, f.initial_sigma_velocity = t.initial_sigma_velocity;
+  f.initial_sigma_accel_bias = c.coupled.initial_sigma_accel_bias;
+  f.nav = c.coupled.nav;
+  f.min_dt = std::max(a.min_dt, t.min_dt), f.max_dt = std::min(a.max_dt, t.max_dt);
+  f.max_rate_norm = a.max_rate_norm, f.max_specific_force = t.max_specific_force;
+  f.min_specific_force = a.min_specific_force;
+  return f;
+}
+#endif
+
 /// Status::ok, or Status::bad_noise when a period, latency, gap, range, the monitor's settings, the
 /// declination (outside [-pi, pi] or NaN), the reference field (not finite) or a vector sensor's
 /// sigma (negative, NaN or Inf) are out of their domain (the filters validate their own settings).
@@ -160,6 +222,16 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
                   c.field_dip_gain < std::numeric_limits<Scalar>::infinity() && c.disturbance_hold_us >= 0 &&
                   c.tilt_lowpass_us >= 0 &&
                   RestDetector<Scalar>::validate(c.rest) == Status::ok
+#ifndef HELIEST_NO_COUPLED
+                  && (c.filter == FilterMode::decoupled || c.filter == FilterMode::coupled) &&
+                  c.coupled.sigma_accel_bias >= Scalar(0) && c.coupled.sigma_accel_bias < std::numeric_limits<Scalar>::infinity() &&
+                  pos(c.coupled.initial_sigma_accel_bias) && is_finite(c.coupled.lever_arm) &&
+                  c.coupled.nav.latitude >= Scalar(-pi / 2) && c.coupled.nav.latitude <= Scalar(pi / 2) &&
+                  is_finite(c.coupled.nav.height) && c.coupled.nav.flat_gravity >= Scalar(0) &&
+                  c.coupled.nav.flat_gravity < std::numeric_limits<Scalar>::infinity()
+#else
+                  && c.filter == FilterMode::decoupled
+#endif
 #ifdef HELIEST_NO_REST_DETECTION
                   && !c.rest_detection
 #endif

@@ -12,13 +12,20 @@ namespace heliest {
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 Estimator<Scalar, I, A, H>::Estimator(const Config& config)
-    : config_(config), attitude_(config.attitude), translation_(config.translation), dr_(config.translation),
+    : config_(config), attitude_(config.attitude), translation_(config.translation),
+#ifndef HELIEST_NO_COUPLED
+      ins_(coupled_config(config), config.attitude.sigma_inclinometer),
+#endif
+      dr_(config.translation),
       health_{SensorHealthMachine(), SensorHealthMachine(config.inclinometer_health),
               SensorHealthMachine(config.compass_health), SensorHealthMachine(config.gps_health)},
       monitor_(config.attitude_nis_limit, config.attitude_nis_window), rest_(config.rest) {
   config_status_ = validate(config);
   if (config_status_ == Status::ok) config_status_ = attitude_.config_status();
   if (config_status_ == Status::ok) config_status_ = translation_.config_status();
+#ifndef HELIEST_NO_COUPLED
+  if (config_status_ == Status::ok && config.filter == FilterMode::coupled) config_status_ = ins_.config_status();
+#endif
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -39,6 +46,13 @@ Status Estimator<Scalar, I, A, H>::initialise(const Quat& q0, const Vec3& r0, co
   if (config_status_ != Status::ok) return config_status_;
   if (const Status st = attitude_.initialise(q0); st != Status::ok) return st;
   if (const Status st = translation_.initialise(r0, u0); st != Status::ok) return st;
+#ifndef HELIEST_NO_COUPLED
+  if (config_.filter == FilterMode::coupled) {
+    typename InsFilter<Scalar>::State x;
+    x.q = q0, x.p = r0, x.v = u0;
+    if (const Status st = ins_.initialise(x); st != Status::ok) return st;
+  }
+#endif
   dr_.initialise(q0, r0, u0);
   history_.clear();
   heading_aligned_ = true;
@@ -62,7 +76,7 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
     if (config_.tilt_from_imu) take_imu_tilt(s, v.dt, Matrix3<Scalar>::Identity());  // aligns the attitude
     return;
   }
-  const Quat q_before = attitude_.quaternion();
+  const Quat q_before = current_attitude();
   const Matrix3<Scalar> C_before = q_before.body_to_nav();
   if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
     const ImuSample<Scalar> b = imu_.bridge(v.missing);
@@ -74,30 +88,28 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
     return count(st, ps, st.invalid);
   // The gyros' own frame turns as the propagation turned the attitude (tilt_lowpass.hpp).
 #ifndef HELIEST_NO_TILT_LOWPASS
-  if (config_.tilt_lowpass_us > 0)
+  if (config_.tilt_lowpass_us > 0 && !coupled_navigating())  // the decoupled tilt path's
     tilt_lowpass_.propagate(q_before, attitude_.quaternion(),
                             (s.rates ? Vec3(s.delta_theta * v.dt) : s.delta_theta).norm(), v.dt);
 #endif
   imu_.accept(s, v.dt, config_.imu_period_us, config_.max_imu_gap_us);
-  const bool pos = translation_.initialised();
-  const Vec3 zero = Vec3::Zero();
-  history_.record({s.time_us, v.dt, attitude_.quaternion(), pos ? translation_.position() : zero,
-                   pos ? translation_.velocity() : zero, pos ? translation_.acceleration() : zero, pos});
+  record_step(s.time_us, v.dt);
   ++estimate_.steps;
   st.last_time_us = s.time_us;
   count(st, Status::ok, st.fused);
 #ifndef HELIEST_NO_REST_DETECTION  // a flash-limited build's switch (estimator_config.hpp)
-  if (config_.rest_detection) detect_rest(s, v.dt);
+  if (config_.rest_detection && !coupled_navigating()) detect_rest(s, v.dt);  // the attitude filter's bias
 #endif
   // After the step (its attitude is recorded); an increment's force is in the mean of the interval's
   // start and end axes, as the translational filter takes it (nominal_motion.hpp).
   if (config_.tilt_from_imu)
-    take_imu_tilt(s, v.dt, s.rates ? Matrix3<Scalar>(attitude_.quaternion().body_to_nav())
-                                   : Matrix3<Scalar>((C_before + attitude_.quaternion().body_to_nav()) / Scalar(2)));
+    take_imu_tilt(s, v.dt, s.rates ? Matrix3<Scalar>(current_attitude().body_to_nav())
+                                   : Matrix3<Scalar>((C_before + current_attitude().body_to_nav()) / Scalar(2)));
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 Status Estimator<Scalar, I, A, H>::propagate(const Vec3& dtheta, const Vec3& dvel, bool rates, Scalar dt) {
+  if (coupled_navigating()) return propagate_coupled(dtheta, dvel, rates, dt);
   const Status st = rates ? attitude_.propagate(dtheta, dt) : attitude_.propagate_increment(dtheta, dt);
   if (st != Status::ok) return st;
   const Matrix3<Scalar> C = attitude_.quaternion().body_to_nav();
@@ -133,8 +145,10 @@ void Estimator<Scalar, I, A, H>::start_translation(const GpsSample<Scalar>& s) {
   const bool fix_velocity = s.velocity_sigma > Scalar(0) && !carry_.active();
   Vec3 u0 = carry_.release(s.time_us, d);
   if (fix_velocity) u0 = s.velocity, d.template tail<3>().setConstant(s.velocity_sigma * s.velocity_sigma);
-  if (const Status ts = translation_.initialise(s.position, u0, Matrix6<Scalar>(d.asDiagonal())); ts != Status::ok)
-    return count(st, ts, st.invalid);
+  const Status ts = config_.filter == FilterMode::coupled
+                        ? start_coupled(s, u0, d)
+                        : translation_.initialise(s.position, u0, Matrix6<Scalar>(d.asDiagonal()));
+  if (ts != Status::ok) return count(st, ts, st.invalid);
   dr_.initialise_position(s.position);  // the unaided baseline restarts at rest
   mode_ = EstimatorMode::navigating;
   count(st, Status::ok, st.fused);
@@ -146,8 +160,12 @@ void Estimator<Scalar, I, A, H>::reinitialise() {
   Scalar span = Scalar(0);
   const bool mean = history_.mean_acceleration(a, span);
   const Scalar q = config_.translation.sigma_q;
-  if (translation_.initialised()) carry_.capture(imu_.last_us(), translation_.velocity(), mean, a, span, q);
+  if (coupled_navigating() && history_.size() > 0) carry_.capture(imu_.last_us(), history_.back(0).u, mean, a, span, q);
+  else if (translation_.initialised()) carry_.capture(imu_.last_us(), translation_.velocity(), mean, a, span, q);
   else carry_.cancel();
+#ifndef HELIEST_NO_COUPLED
+  ins_.reset();
+#endif
   attitude_.reset(), translation_.reset(), dr_.reset(), alignment_.reset(), history_.clear();
   heading_aligned_ = false, have_f_ = have_m_ = false;
   have_gps_velocity_ = have_gps_acceleration_ = false;
@@ -166,13 +184,15 @@ void Estimator<Scalar, I, A, H>::check_integrity() {
     if (i == Integrity::lost) reinitialise();
     return i != Integrity::lost;
   };
+  if (coupled_navigating()) return (void)guard_coupled();
   if (guard(attitude_)) guard(translation_);
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::publish(TimeUs now) {
   estimate_.time_us = imu_.last_us(), estimate_.now_us = now, estimate_.mode = mode_;
-  publish_state(estimate_, attitude_, translation_, dr_);
+  if (coupled_navigating()) publish_coupled();
+  else publish_state(estimate_, attitude_, translation_, dr_);
   const TimeUs periods[] = {config_.imu_period_us, config_.attitude_sensor_period_us,
                             config_.attitude_sensor_period_us, config_.gps_period_us};
   estimate_.flags_now = 0;

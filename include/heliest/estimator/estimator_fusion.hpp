@@ -3,6 +3,8 @@
 // the class): order and staleness, alignment samples, the stuck detector, late samples against the
 // step history, the gate and the sensors' health, the attitude reset policy (eqs. 14-16).
 
+#include <type_traits>
+
 #include "heliest/estimator/estimator.hpp"
 
 namespace heliest {
@@ -65,6 +67,7 @@ void Estimator<Scalar, I, A, H>::apply_attitude_sensor(Sensor k, TimeUs t, const
   mark_used(k, t);
   if (mode_ == EstimatorMode::waiting_for_attitude) return align(), try_align(k, t);
   if (stuck(k, value)) return;
+  if (coupled_navigating()) return fuse_coupled(k, t, update);
   const Quat q_at = attitude_at(t, status(k));
   // A compass arriving after a tilt-only alignment aligns the heading (the magnetometer's own
   // path does the same before it comes here).
@@ -89,6 +92,7 @@ void Estimator<Scalar, I, A, H>::fuse_gps(const GpsSample<Scalar>& s) {
   const long j = history_.at_or_after(s.time_us);
   if (j < 0 || !history_.back(std::size_t(j)).has_position) return count(st, Status::stale_sample, st.stale);
   if (stuck(Sensor::gps, s.position)) return;
+  if (coupled_navigating()) return fuse_gps_coupled(s, j);
   // Late fixes are exact (the error dynamics are linear): TranslationFilter::update_gps_delayed.
   const Scalar tau = history_.time_since(j, s.time_us);
   const Vec3 r_fix = history_.position_at(j, s.time_us), r0 = translation_.position(), u0 = translation_.velocity();
@@ -109,22 +113,10 @@ void Estimator<Scalar, I, A, H>::fuse_gps(const GpsSample<Scalar>& s) {
   });
   if (!fused) return;
   // The acceleration the accelerometer's gravity update takes as the vehicle's own: the aided
-  // velocity's change over at least a second, and only where it stands out of the velocity's noise
-  // (three sigma; at rest GPS velocity noise differenced over 0.2 s would tilt the estimate by
-  // degrees).
-  const Vec3 u_fix = with_velocity ? s.velocity : translation_.velocity();
-  const Scalar var_u = with_velocity ? s.velocity_sigma * s.velocity_sigma
-                                     : translation_.covariance().diagonal().template tail<3>().mean();
-  if (!have_gps_velocity_) last_gps_velocity_ = u_fix, gps_velocity_us_ = s.time_us, have_gps_velocity_ = true;
-  const Scalar base = seconds<Scalar>(s.time_us - gps_velocity_us_);
-  if (base > Scalar(3)) last_gps_velocity_ = u_fix, gps_velocity_us_ = s.time_us;  // too old to difference
-  else if (base >= Scalar(1)) {
-    const Vec3 a = (u_fix - last_gps_velocity_) / base;
-    const Scalar sigma_a = std::sqrt(Scalar(2) * var_u) / base;
-    gps_acceleration_ = a.norm() > Scalar(3) * sigma_a ? a : Vec3::Zero();
-    gps_acceleration_us_ = s.time_us, have_gps_acceleration_ = true;
-    last_gps_velocity_ = u_fix, gps_velocity_us_ = s.time_us;
-  }
+  // velocity's change (estimator_coupled.hpp).
+  observe_gps_velocity(s.time_us, with_velocity ? s.velocity : translation_.velocity(),
+                       with_velocity ? s.velocity_sigma * s.velocity_sigma
+                                     : translation_.covariance().diagonal().template tail<3>().mean());
   last_gps_fused_us_ = s.time_us;
   history_.carry_correction(j, tau, translation_.position() - r0, translation_.velocity() - u0);
   if (j > 0) ++st.late;
@@ -141,7 +133,7 @@ bool Estimator<Scalar, I, A, H>::fuse_with_health(Sensor k, Filter& filter, cons
   // unknown angle: kept in the old body axes, that variance would leak into the tilt and every later
   // tilt sample would shrink it. Re-expressed in the new body axes (the navigation-frame covariance
   // the update computed, unchanged by the injection), it stays about the vertical.
-  if (unobserved && !isolated && r.status == Status::ok) {
+  if (std::is_same<Filter, AttitudeFilter<Scalar>>::value && unobserved && !isolated && r.status == Status::ok) {
     Matrix6<Scalar> G = Matrix6<Scalar>::Identity();
     G.template topLeftCorner<3, 3>() = attitude_.quaternion().rotation_matrix() * R_before;  // R_new^T R_old
     attitude_.set_covariance(G * attitude_.covariance() * G.transpose());
@@ -157,6 +149,12 @@ bool Estimator<Scalar, I, A, H>::fuse_with_health(Sensor k, Filter& filter, cons
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::suspect_attitude() {
   const Suspect what = suspect(health_[1].failed(), health_[2].failed(), health_[3].failed());
+  if (coupled_navigating() && what != Suspect::none) {
+    reopen_coupled(what == Suspect::attitude_and_translation), monitor_.reset();
+    ++estimate_.attitude_resets, latch(flag_attitude_reset);
+    if (what == Suspect::attitude_and_translation) ++estimate_.translation_resets;
+    return;
+  }
   if (what != Suspect::none) reopen_attitude();
   if (what != Suspect::attitude_and_translation || !translation_.initialised()) return;
   const auto& c = config_.translation;
@@ -170,6 +168,10 @@ void Estimator<Scalar, I, A, H>::suspect_attitude() {
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::reopen_attitude() {
   // Re-opened to the start's covariance; a heading nothing has aligned stays unobserved.
+  if (coupled_navigating()) {
+    reopen_coupled(false), monitor_.reset();
+    return (void)++estimate_.attitude_resets, latch(flag_attitude_reset);
+  }
   const Quat q = attitude_.quaternion();
   Matrix6<Scalar> P = start_covariance(q, heading_aligned_);
   attitude_.initialise(q, attitude_.bias(), P);
@@ -187,7 +189,7 @@ auto Estimator<Scalar, I, A, H>::attitude_at(TimeUs t, SensorStatus& st) -> Quat
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 auto Estimator<Scalar, I, A, H>::attitude_record(TimeUs t) const -> Quat {
   const long j = history_.at_or_after(t);
-  return j <= 0 ? attitude_.quaternion() : history_.back(std::size_t(j)).q;
+  return j <= 0 ? current_attitude() : history_.back(std::size_t(j)).q;
 }
 
 }  // namespace heliest

@@ -115,7 +115,7 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   // accelerations the low-pass let through, and the gyros' frame's drift over its lag.
   // The vehicle's acceleration when known (a_nav) is taken out before and put back after.
 #ifndef HELIEST_NO_TILT_LOWPASS
-  if (nav && config_.tilt_lowpass_us > 0) {
+  if (nav && config_.tilt_lowpass_us > 0 && !coupled_navigating()) {
     const Quat q = attitude_.quaternion();
     const Vec3 mean_lp = tilt_lowpass_.filter(Vec3(w.mean - a_nav), q, w.time_us, config_.tilt_lowpass_us) + a_nav;
     const Vec3 f_lp = q_at.rotation_matrix() * mean_lp;
@@ -133,7 +133,7 @@ void Estimator<Scalar, I, A, H>::fuse_tilt(const typename VectorAverage<Scalar>:
   apply_attitude_sensor(
       Sensor::inclinometer, w.time_us, f, [&] { alignment_.gravity(f, w.time_us); },
       [&](auto& filter, const Quat& q) { return filter.update_gravity_at(q, f, a_nav, sigma); });
-  if (!nav || mode_ == EstimatorMode::waiting_for_attitude) return;
+  if (!nav || mode_ == EstimatorMode::waiting_for_attitude || coupled_navigating()) return;
   // Recovery: the tilt is re-levelled to the mean of the consistent windows that disagreed, and only
   // when that mean itself disagrees (a burst of vibration scatters the windows, not their mean).
   if (!tilt_timer_.running()) tilt_votes_ = {};
@@ -169,7 +169,7 @@ void Estimator<Scalar, I, A, H>::fuse_magnetometer(const MagnetometerSample<Scal
   const Scalar own = known(field_disturbance(s.field, q_at, field_ref_, config_.field_strength_gain, config_.field_dip_gain));
   field_hold_.observe(s.time_us, disturbance_beyond(own, sigma0), config_.disturbance_hold_us);
   const Scalar sigma = std::hypot(sigma0, std::max(own, field_hold_.inflated(config_.disturbance_hold_us)));
-  if (!aligning && !heading_aligned_) {  // tilt-only start or a tilt re-alignment: this aligns the heading
+  if (!aligning && !heading_aligned_ && !coupled_navigating()) {  // tilt-only start or a tilt re-alignment: this aligns the heading
     mark_used(Sensor::compass, s.time_us);
     if (stuck(Sensor::compass, s.field)) return;
     if (history_.at_or_after(s.time_us) > 0) ++st.late;
@@ -180,7 +180,7 @@ void Estimator<Scalar, I, A, H>::fuse_magnetometer(const MagnetometerSample<Scal
   // the whole direction, for a user whose field is clean).
   apply_attitude_sensor(Sensor::compass, s.time_us, s.field, [&] { alignment_.heading(dpsi); },
                         [&](auto& f, const Quat& q) { return f.update_field_heading_at(q, s.field, field_ref_, sigma); });
-  if (!aligning && outvoted(heading_timer_, Sensor::compass, s.time_us, field_consistent(s.field)) &&
+  if (!aligning && !coupled_navigating() && outvoted(heading_timer_, Sensor::compass, s.time_us, field_consistent(s.field)) &&
       !tilt_timer_.running())
     align_heading(dpsi, sigma0), ++estimate_.attitude_realignments, latch(flag_attitude_realigned);
 }

@@ -36,14 +36,14 @@ enum CovarianceRepair : std::uint8_t {
 };
 
 /// True when P is finite, symmetric, with a positive diagonal, and positive definite.
-template <typename Scalar>
-bool covariance_ok(const Matrix6<Scalar>& P) {
+template <typename Scalar, int N>
+bool covariance_ok(const Eigen::Matrix<Scalar, N, N>& P) {
   if (!is_finite(P)) return false;
   const Scalar largest = P.diagonal().cwiseAbs().maxCoeff();
   const Scalar tol = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * largest;
   if (!((P - P.transpose()).cwiseAbs().maxCoeff() <= tol)) return false;
   if (!(P.diagonal().minCoeff() > Scalar(0))) return false;
-  return Eigen::LLT<Matrix6<Scalar>>(P).info() == Eigen::Success;
+  return Eigen::LLT<Eigen::Matrix<Scalar, N, N>>(P).info() == Eigen::Success;
 }
 
 /// Repairs P in place (see the file comment); initial holds the diagonal of the initial covariance

@@ -11,6 +11,9 @@
 #include "heliest/common/finite.hpp"
 #include "heliest/estimator/integrity.hpp"
 #include "heliest/translation/translation_filter.hpp"
+#ifndef HELIEST_NO_COUPLED
+#include "heliest/ins/ins_filter.hpp"
+#endif
 
 namespace heliest {
 
@@ -41,5 +44,42 @@ Integrity guard_integrity(TranslationFilter<Scalar>& f) {
   f.initialise(f.position(), f.velocity(), P);
   return Integrity::repaired;
 }
+
+#ifndef HELIEST_NO_COUPLED
+/// The coupled filter: the same check on its 15 x 15 P; the repair symmetrises, resets each 3 x 3
+/// diagonal block that is not positive definite to its start (and its correlations), and, if the
+/// whole is still not positive definite, keeps the diagonal blocks alone.
+template <typename Scalar>
+Integrity guard_integrity(InsFilter<Scalar>& f) {
+  using Mat15 = ins::Matrix15<Scalar>;
+  if (!f.initialised()) return Integrity::fine;
+  auto x = f.state();
+  if (!is_finite(x.q.coeffs()) || !is_finite(x.v) || !is_finite(x.p) || !is_finite(x.gyro_bias) ||
+      !is_finite(x.accel_bias))
+    return Integrity::lost;
+  const bool unit = std::abs(x.q.norm() - Scalar(1)) <= Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+  Mat15 P = f.covariance();
+  if (covariance_ok(P) && unit) return Integrity::fine;
+  if (is_finite(P)) P = (P + P.transpose()) / Scalar(2);
+  const Mat15 P0 = f.initial_covariance();
+  for (int b = 0; b < ins::kStates; b += 3) {
+    const Matrix3<Scalar> block = P.template block<3, 3>(b, b);
+    if (is_finite(block) && block.diagonal().minCoeff() > Scalar(0) &&
+        Eigen::LLT<Matrix3<Scalar>>(block).info() == Eigen::Success)
+      continue;
+    P.template middleRows<3>(b).setZero();
+    P.template middleCols<3>(b).setZero();
+    P.template block<3, 3>(b, b) = P0.template block<3, 3>(b, b);
+  }
+  if (!covariance_ok(P)) {
+    Mat15 D = Mat15::Zero();
+    for (int b = 0; b < ins::kStates; b += 3) D.template block<3, 3>(b, b) = P.template block<3, 3>(b, b);
+    P = D;
+  }
+  x.q = x.q.normalized();
+  f.initialise(x, P);
+  return Integrity::repaired;
+}
+#endif
 
 }  // namespace heliest

@@ -214,6 +214,7 @@ Status InsFilter<Scalar>::validate(const Config& c) {
         !std::isnan(c.gate_field) && pos(c.initial_sigma_attitude) && pos(c.initial_sigma_velocity) &&
         pos(c.initial_sigma_position) && pos(c.initial_sigma_gyro_bias) && pos(c.initial_sigma_accel_bias) &&
         std::isfinite(c.nav.latitude) && std::fabs(c.nav.latitude) <= Scalar(pi / 2) && std::isfinite(c.nav.height) &&
+        nonneg(c.nav.flat_gravity) &&
         pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.max_rate_norm) && pos(c.max_specific_force) &&
         pos(c.unit_tolerance) && pos(c.euler_singularity_margin) && c.euler_singularity_margin < Scalar(pi / 2) &&
         pos(c.min_field_ratio) && c.min_field_ratio < Scalar(1) && pos(c.min_specific_force)))

@@ -50,6 +50,9 @@ struct NavFrame {
   Scalar latitude = Scalar(0);  ///< rad, geodetic, of the origin
   Scalar height = Scalar(0);    ///< m, ellipsoidal, of the origin
   bool earth_rotation = true;   ///< false: a non-rotating Earth (omega_ie = 0, no Coriolis)
+  /// m/s^2, > 0: a flat Earth (a simulator's world): gravity this, straight down everywhere, no
+  /// gradient. 0: WGS-84 normal gravity at the position (eqs. I2-I4).
+  Scalar flat_gravity = Scalar(0);
 
   /// Eq. I1 (zero when earth_rotation is off).
   Vector3<Scalar> earth_rate() const {
@@ -60,6 +63,7 @@ struct NavFrame {
 
   /// Eq. I3: gravity (NED, m/s^2) at p (NED from the origin, m).
   Vector3<Scalar> gravity(const Vector3<Scalar>& p) const {
+    if (flat_gravity > Scalar(0)) return Vector3<Scalar>(Scalar(0), Scalar(0), flat_gravity);
     const Scalar g = normal_gravity(latitude, height - p.z());
     const Scalar inv_a = Scalar(1.0 / Wgs84::a);
     return Vector3<Scalar>(-g * p.x() * inv_a, -g * p.y() * inv_a, g);
@@ -68,6 +72,7 @@ struct NavFrame {
   /// Eq. I4: d gravity / d p at p (diagonal).
   Vector3<Scalar> gravity_gradient(const Vector3<Scalar>& p) const {
     using W = Wgs84;
+    if (flat_gravity > Scalar(0)) return Vector3<Scalar>::Zero();
     const Scalar g = normal_gravity(latitude, height - p.z());
     const Scalar s = std::sin(latitude);
     const Scalar inv_a = Scalar(1.0 / W::a);

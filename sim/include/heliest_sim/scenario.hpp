@@ -40,6 +40,8 @@ struct ScenarioConfig {
   double step_start = 0.5, step_duration = 1.5;  // s
   double initial_altitude = 0.0;                 // m (h = -down)
   FeedbackSource feedback = FeedbackSource::kTruth;
+  // The library Estimator's mode when its settings are matched to the sensors (no --config file).
+  heliest::FilterMode filter = heliest::FilterMode::decoupled;
   Alignment alignment = Alignment::kSensors;  // how the library's Estimator starts
   ControllerGains gains;
   // Long flights: when enabled, the guidance outer loop commands theta, phi and psi instead of the

@@ -1,0 +1,228 @@
+#pragma once
+// heliest::Estimator, the coupled mode (included by estimator.hpp, which declares the class;
+// docs/estimator.md, "Two modes"). The alignment and the attitude filter up to the first GPS fix
+// are the decoupled mode's; that fix starts the coupled filter (ins/ins_filter.hpp) from the
+// attitude filter's attitude, bias and covariance, and from then on it takes the base step and
+// every aiding sample, each at its own time through the step history (eq. I21), through the same
+// order, staleness, stuck and health checks. The tilt sensor is an aid only when configured
+// (CoupledSettings::tilt_aid); otherwise its samples are counted unused (Status::not_used).
+// Where HELIEST_NO_COUPLED compiles the mode out, these are the decoupled mode's alone.
+
+#include "heliest/estimator/estimator.hpp"
+
+namespace heliest {
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::record_step(TimeUs t, Scalar dt) {
+#ifndef HELIEST_NO_COUPLED
+  if (coupled_navigating()) {
+    const auto& x = ins_.state();
+    return history_.record({t, dt, x.q, x.p, x.v, Vec3((x.v - coupled_velocity_before_) / dt), true});
+  }
+#endif
+  const bool pos = translation_.initialised();
+  const Vec3 zero = Vec3::Zero();
+  history_.record({t, dt, attitude_.quaternion(), pos ? translation_.position() : zero,
+                   pos ? translation_.velocity() : zero, pos ? translation_.acceleration() : zero, pos});
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::observe_gps_velocity(TimeUs t, const Vec3& u_fix, Scalar var_u) {
+  // Over at least a second, and only where it stands out of the velocity's noise (three sigma; at
+  // rest GPS velocity noise differenced over 0.2 s would tilt the estimate by degrees).
+  if (!have_gps_velocity_) last_gps_velocity_ = u_fix, gps_velocity_us_ = t, have_gps_velocity_ = true;
+  const Scalar base = seconds<Scalar>(t - gps_velocity_us_);
+  if (base > Scalar(3)) {
+    last_gps_velocity_ = u_fix, gps_velocity_us_ = t;  // too old to difference
+  } else if (base >= Scalar(1)) {
+    const Vec3 a = (u_fix - last_gps_velocity_) / base;
+    const Scalar sigma_a = std::sqrt(Scalar(2) * var_u) / base;
+    gps_acceleration_ = a.norm() > Scalar(3) * sigma_a ? a : Vec3::Zero();
+    gps_acceleration_us_ = t, have_gps_acceleration_ = true;
+    last_gps_velocity_ = u_fix, gps_velocity_us_ = t;
+  }
+}
+
+#ifndef HELIEST_NO_COUPLED
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::coupled_navigating() const {
+  return ins_.initialised();
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+auto Estimator<Scalar, I, A, H>::current_attitude() const -> Quat {
+  return coupled_navigating() ? ins_.state().q : attitude_.quaternion();
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Status Estimator<Scalar, I, A, H>::propagate_coupled(const Vec3& dtheta, const Vec3& dvel, bool rates, Scalar dt) {
+  coupled_velocity_before_ = ins_.state().v;
+  const Status st = rates ? ins_.propagate(Vec3(dtheta * dt), Vec3(dvel * dt), dt) : ins_.propagate(dtheta, dvel, dt);
+  if (st != Status::ok) return st;
+  rates ? dr_.propagate(dtheta, dvel, dt) : dr_.propagate_increment(dtheta, dvel, dt);
+  return Status::ok;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Status Estimator<Scalar, I, A, H>::start_coupled(const GpsSample<Scalar>& s, const Vec3& u0,
+                                                 const Vector6<Scalar>& d) {
+  using State = typename InsFilter<Scalar>::State;
+  using Mat15 = ins::Matrix15<Scalar>;
+  State x;
+  x.q = attitude_.quaternion();
+  x.gyro_bias = attitude_.bias();
+  // The fix is the antenna's: the IMU is a lever arm from it (its velocity too, turning at the rate).
+  const Matrix3<Scalar> R = x.q.body_to_nav();
+  const Vec3& l = config_.coupled.lever_arm;
+  x.p = s.position - R * l;
+  x.v = u0 - R * attitude_.rate().cross(l);
+  Mat15 P = Mat15::Zero();
+  const Matrix6<Scalar>& Pa = attitude_.covariance();  // delta-theta, delta-b: the same states, axes, sign
+  P.template block<3, 3>(ins::kAtt, ins::kAtt) = Pa.template topLeftCorner<3, 3>();
+  P.template block<3, 3>(ins::kAtt, ins::kGyroBias) = Pa.template topRightCorner<3, 3>();
+  P.template block<3, 3>(ins::kGyroBias, ins::kAtt) = Pa.template bottomLeftCorner<3, 3>();
+  P.template block<3, 3>(ins::kGyroBias, ins::kGyroBias) = Pa.template bottomRightCorner<3, 3>();
+  P.template block<3, 3>(ins::kPos, ins::kPos) = d.template head<3>().asDiagonal();
+  P.template block<3, 3>(ins::kVel, ins::kVel) = d.template tail<3>().asDiagonal();
+  const Scalar sa = config_.coupled.initial_sigma_accel_bias;
+  P.template block<3, 3>(ins::kAccelBias, ins::kAccelBias) = Matrix3<Scalar>::Identity() * (sa * sa);
+  return ins_.initialise(x, P);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::fuse_gps_coupled(const GpsSample<Scalar>& s, long j) {
+  SensorStatus& st = status(Sensor::gps);
+  typename InsFilter<Scalar>::Epoch at{ins_.state(), history_.time_since(j, s.time_us)};
+  at.x.q = history_.back(std::size_t(j)).q;
+  at.x.p = history_.position_at(j, s.time_us);
+  at.x.v = history_.velocity_at(j, s.time_us);
+  const auto x0 = ins_.state();
+  const bool with_velocity = s.velocity_sigma > Scalar(0);
+  const Scalar sd = s.sigma_down > Scalar(0) ? s.sigma_down : s.sigma;
+  const auto keep = [&](const auto& r) {
+    if (r.status == Status::ok || r.status == Status::rejected_by_gate) gps_innovation_ = r.innovation.template head<3>();
+  };
+  const bool fused = with_velocity ? fuse_with_health(Sensor::gps, ins_, [&](auto& f) {
+    const auto r = f.update_gps_fix(at, s.position, s.velocity, s.sigma, sd, s.velocity_sigma);
+    return keep(r), r;
+  }) : fuse_with_health(Sensor::gps, ins_, [&](auto& f) {
+    const auto r = f.update_gps_position(at, s.position, s.sigma, sd);
+    return keep(r), r;
+  });
+  if (!fused) return;
+  const auto& x = ins_.state();
+  const Vec3 var_v = ins_.covariance().diagonal().template segment<3>(ins::kVel);
+  observe_gps_velocity(s.time_us, with_velocity ? s.velocity : x.v,
+                       with_velocity ? s.velocity_sigma * s.velocity_sigma : var_v.mean());
+  last_gps_fused_us_ = s.time_us;
+  // The recorded steps since the fix share its correction (a later late sample is taken against them).
+  history_.carry_correction(j, at.tau, Vec3(x.p - x0.p), Vec3(x.v - x0.v));
+  history_.correct_attitudes(x0.q.conjugate() * x.q);
+  if (j > 0) ++st.late;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+template <typename Update>
+void Estimator<Scalar, I, A, H>::fuse_coupled(Sensor k, TimeUs t, const Update& update) {
+  SensorStatus& st = status(k);
+  if (k == Sensor::inclinometer && !config_.coupled.tilt_aid) return count(st, Status::not_used, st.unused);
+  const long j = history_.at_or_after(t);
+  if (j > 0) ++st.late;
+  typename InsFilter<Scalar>::Epoch at{ins_.state(), Scalar(0)};
+  if (j > 0) {
+    at.x.q = history_.back(std::size_t(j)).q;
+    at.x.p = history_.position_at(j, t);
+    at.x.v = history_.velocity_at(j, t);
+    at.tau = history_.time_since(j, t);
+  }
+  ins_.at(at);
+  const Quat q0 = ins_.state().q;
+  const bool fused = fuse_with_health(k, ins_, [&](auto& f) { return update(f, at.x.q); });
+  if (!fused) return;
+  if (k == Sensor::compass) heading_aligned_ = true;  // a tilt-only start's heading, now observed
+  history_.correct_attitudes(q0.conjugate() * ins_.state().q);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::reopen_coupled(bool translation_too) {
+  using Mat15 = ins::Matrix15<Scalar>;
+  Mat15 P = ins_.covariance();
+  const auto reopen = [&P](int i, const Matrix3<Scalar>& block) {
+    P.template middleRows<3>(i).setZero();
+    P.template middleCols<3>(i).setZero();
+    P.template block<3, 3>(i, i) = block;
+  };
+  reopen(ins::kAtt, start_covariance(ins_.state().q, heading_aligned_).template topLeftCorner<3, 3>());
+  if (translation_too) {
+    const auto& c = config_.translation;
+    const Scalar since_fix = seconds<Scalar>(imu_.last_us() - last_gps_fused_us_);
+    const Vector6<Scalar> d = reopened_translation(initial_diagonal(c.initial_sigma_position, c.initial_sigma_velocity),
+                                                   gps_innovation_, since_fix);
+    reopen(ins::kPos, d.template head<3>().asDiagonal());
+    reopen(ins::kVel, d.template tail<3>().asDiagonal());
+  }
+  ins_.initialise(ins_.state(), P);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::guard_coupled() {
+  const Integrity i = guard_integrity(static_cast<InsFilter<Scalar>&>(ins_));
+  if (i == Integrity::repaired) ++estimate_.covariance_repairs, latch(flag_covariance_repaired);
+  if (i == Integrity::lost) reinitialise();
+  return i != Integrity::lost;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::publish_coupled() {
+  const auto& x = ins_.state();
+  const auto d = ins_.covariance().diagonal();
+  estimate_.attitude = x.q;
+  estimate_.euler = euler_from_quaternion(x.q);
+  estimate_.rate = ins_.rate();
+  estimate_.gyro_bias = x.gyro_bias;
+  estimate_.accel_bias = x.accel_bias;
+  estimate_.attitude_variance << d.template segment<3>(ins::kAtt), d.template segment<3>(ins::kGyroBias);
+  estimate_.position = x.p;
+  estimate_.velocity = x.v;
+  estimate_.translation_variance << d.template segment<3>(ins::kPos), d.template segment<3>(ins::kVel);
+  estimate_.dr_attitude = dr_.quaternion();
+  estimate_.dr_position = dr_.position();
+  estimate_.dr_velocity = dr_.velocity();
+}
+
+#else  // HELIEST_NO_COUPLED: the decoupled mode alone (validate() refuses the coupled one)
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::coupled_navigating() const {
+  return false;
+}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+auto Estimator<Scalar, I, A, H>::current_attitude() const -> Quat {
+  return attitude_.quaternion();
+}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Status Estimator<Scalar, I, A, H>::propagate_coupled(const Vec3&, const Vec3&, bool, Scalar) {
+  return Status::not_initialised;
+}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+Status Estimator<Scalar, I, A, H>::start_coupled(const GpsSample<Scalar>&, const Vec3&, const Vector6<Scalar>&) {
+  return Status::bad_noise;
+}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::fuse_gps_coupled(const GpsSample<Scalar>&, long) {}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+template <typename Update>
+void Estimator<Scalar, I, A, H>::fuse_coupled(Sensor, TimeUs, const Update&) {}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::reopen_coupled(bool) {}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::guard_coupled() {
+  return true;
+}
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::publish_coupled() {}
+
+#endif
+
+}  // namespace heliest
