@@ -141,14 +141,25 @@ const Spec kSpecs[] = {
        else return fail(e, k, v, "true/false");
        return true;
      }},
-    {"guidance", "legs|off", kLong,
-     "legs: a position-velocity outer loop flies hover and cruise legs (a square: north, east, south, west) "
-     "instead of the step (default off)",
+    {"guidance", "legs|turn|dash|off", kLong,
+     "a position-velocity outer loop flies a route instead of the step (default off): legs, hover and cruise "
+     "legs (a square: north, east, south, west); turn, speed up to --cruise-speed and hold a coordinated turn "
+     "at --bank; dash, speed up, cruise for --cruise-leg and stop at --stop-deceleration",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
-       if (v != "legs" && v != "off") return fail(e, k, v, "one of legs, off");
-       o.scenario.guidance.enabled = v == "legs";
+       auto& g = o.scenario.guidance;
+       if (v == "legs") g.enabled = true, g.route = Route::kLegs;
+       else if (v == "turn") g.enabled = true, g.route = Route::kTurn;
+       else if (v == "dash") g.enabled = true, g.route = Route::kDash;
+       else if (v == "off") g.enabled = false;
+       else return fail(e, k, v, "one of legs, turn, dash, off");
        return true;
      }},
+    {"bank", "DEG", kLong, "the turn's bank (default 30)", HELIEST_NUMBER(scenario.guidance.bank, heliest::deg)},
+    {"max-tilt", "DEG", kLong, "the outer loop's largest tilt command from the hover trim (default 20)",
+     HELIEST_NUMBER(scenario.guidance.max_tilt, heliest::deg)},
+    {"acceleration", "M/S2", kLong, "the speed's ramps (default 0.5)", HELIEST_NUMBER(scenario.guidance.acceleration, 1.0)},
+    {"stop-deceleration", "M/S2", kLong, "the dash's quick stop (default 4)",
+     HELIEST_NUMBER(scenario.guidance.stop_deceleration, 1.0)},
     {"hover-leg", "S", kLong, "hover leg (default 300)", HELIEST_NUMBER(scenario.guidance.hover_leg, 1.0)},
     {"cruise-leg", "S", kLong, "cruise leg (default 300)", HELIEST_NUMBER(scenario.guidance.cruise_leg, 1.0)},
     {"cruise-speed", "M/S", kLong, "cruise speed (default 10)", HELIEST_NUMBER(scenario.guidance.cruise_speed, 1.0)},

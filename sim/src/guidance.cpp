@@ -24,6 +24,73 @@ void trapezoid(double tau, double T, double V, double a, double& d, double& v, d
   }
 }
 
+// The turn route's turn rate, a smooth (cubic) step from 0 to w over T, and the heading it has
+// turned through tau seconds into it.
+double turn_rate(double w, double T, double tau) {
+  const double x = std::clamp(tau / T, 0.0, 1.0);
+  return w * x * x * (3 - 2 * x);
+}
+double turned(double w, double T, double tau) {
+  if (tau >= T) return w * (T / 2 + (tau - T));
+  const double x = tau / T;
+  return w * T * (x * x * x - x * x * x * x / 2);
+}
+
+// tau seconds into the turn (after the straight acceleration): the roll-in by Simpson's rule
+// (64 panels: the heading is a quartic of time there), then the circle in closed form.
+RoutePoint turn_at(const GuidanceConfig& g, const Vec3& p1, double tau) {
+  const double V = g.cruise_speed, w = kGravity * std::tan(g.bank) / V, T = g.roll_in;
+  const auto course = [](double th) { return Vec3(std::cos(th), std::sin(th), 0); };
+  const double t_in = std::min(tau, T);
+  const int n = 64;
+  Vec3 d = Vec3::Zero();
+  for (int i = 0; i <= n; ++i) {
+    const double c = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+    d += c * course(turned(w, T, t_in * i / n));
+  }
+  RoutePoint r;
+  r.p = p1 + V * t_in / (3.0 * n) * d;
+  const double th = turned(w, T, tau), rate = turn_rate(w, T, tau);
+  if (tau > T) {  // on the circle: about the centre to the right of the roll-in's end
+    const double th2 = turned(w, T, T), R = V / w;
+    const Vec3 centre = r.p + R * Vec3(-std::sin(th2), std::cos(th2), 0);
+    r.p = centre + R * Vec3(std::sin(th), -std::cos(th), 0);
+  }
+  r.v = V * course(th);
+  r.a = V * rate * Vec3(-std::sin(th), std::cos(th), 0);
+  r.psi = heliest::wrap_pi(th), r.psi_d = rate;
+  const double x = tau / T;
+  r.psi_dd = tau < T ? w * 6 * x * (1 - x) / T : 0.0;
+  r.cruising = true;
+  return r;
+}
+
+RoutePoint manoeuvre_at(const GuidanceConfig& g, double t) {
+  RoutePoint r;
+  const double tau = t - g.hover_leg, V = g.cruise_speed, tr = V / g.acceleration;
+  if (tau <= 0) return r;  // hover at the origin
+  const Vec3 north(1, 0, 0);
+  if (tau <= tr) {
+    r.p = 0.5 * g.acceleration * tau * tau * north, r.v = g.acceleration * tau * north, r.a = g.acceleration * north;
+    r.cruising = true;
+    return r;
+  }
+  const Vec3 p1 = 0.5 * V * tr * north;
+  if (g.route == Route::kTurn) return turn_at(g, p1, tau - tr);
+  // The dash: cruise, then the quick stop, then hover where it stopped.
+  const double tc = tau - tr, ts = V / g.stop_deceleration;
+  if (tc <= g.cruise_leg) {
+    r.p = p1 + V * tc * north, r.v = V * north, r.cruising = true;
+  } else if (tc <= g.cruise_leg + ts) {
+    const double u = tc - g.cruise_leg;
+    r.p = p1 + (V * g.cruise_leg + V * u - 0.5 * g.stop_deceleration * u * u) * north;
+    r.v = (V - g.stop_deceleration * u) * north, r.a = -g.stop_deceleration * north, r.cruising = true;
+  } else {
+    r.p = p1 + (V * g.cruise_leg + 0.5 * V * ts) * north;
+  }
+  return r;
+}
+
 }  // namespace
 
 std::string validate(const GuidanceConfig& g) {
@@ -37,6 +104,15 @@ std::string validate(const GuidanceConfig& g) {
   }
   if (!(std::isfinite(g.cruise_speed) && g.cruise_speed >= 0)) e << "cruise-speed must be >= 0; ";
   if (!(g.kp >= 0 && g.ki >= 0)) e << "guidance gains must be >= 0; ";
+  if (g.route != Route::kLegs) {
+    if (!(g.cruise_speed > 0)) e << "a manoeuvre needs a cruise-speed > 0; ";
+    if (g.route == Route::kTurn && !(g.bank > 0 && g.bank < g.max_tilt))
+      e << "bank must be positive and below max-tilt (" << g.max_tilt / heliest::deg << " deg); ";
+    if (g.route == Route::kTurn && !(std::isfinite(g.roll_in) && g.roll_in > 0)) e << "roll-in must be positive; ";
+    if (g.route == Route::kDash && !(std::isfinite(g.stop_deceleration) && g.stop_deceleration > 0))
+      e << "stop-deceleration must be positive; ";
+    return e.str();
+  }
   if (!(g.turn_duration >= 0 && g.turn_duration <= g.hover_leg)) e << "turn duration must fit in a hover leg; ";
   if (e.str().empty() && 2 * g.cruise_speed / g.acceleration > g.cruise_leg)
     e << "cruise-leg " << g.cruise_leg << " s is too short to reach " << g.cruise_speed << " m/s and stop; ";
@@ -44,6 +120,7 @@ std::string validate(const GuidanceConfig& g) {
 }
 
 RoutePoint route_at(const GuidanceConfig& g, double t) {
+  if (g.route != Route::kLegs) return manoeuvre_at(g, t);
   RoutePoint r;
   const double cycle = g.hover_leg + g.cruise_leg;
   const long legs_done = t > 0 ? static_cast<long>(std::floor(t / cycle)) : 0;  // completed hover+cruise pairs

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <deque>
 
@@ -225,6 +226,43 @@ TEST(EstimatorCoupled, BadFixesAreCountedAndIsolated) {
   EXPECT_EQ(g.fused + g.gated + g.invalid + g.isolated, g.received);
   EXPECT_LT((est.estimate().position - feed.tr.position(20.0)).norm(), 1.0);  // the jump did not get in
   EXPECT_EQ(pushed_bad, 5);
+}
+
+// The float build of the mode: the same flight in single precision stays finite, positive definite
+// and within a few of its sigmas of the truth (the double run's errors are a fraction of these).
+TEST(EstimatorCoupled, TheFloatBuildNavigatesTheSameFlight) {
+  SensorFeed feed(11, Vector3d::Zero());
+  EstimatorConfig<float> c;
+  c.filter = FilterMode::coupled;
+  c.coupled.nav.flat_gravity = float(g0);
+  c.coupled.nav.earth_rotation = false;
+  c.coupled.initial_sigma_accel_bias = 0.01f;
+  c.attitude.initial_sigma_attitude = 0.01f;
+  c.translation.initial_sigma_position = 0.1f;
+  c.translation.initial_sigma_velocity = 0.1f;
+  Estimator<float> est(c);
+  ASSERT_EQ(est.initialise(feed.tr.attitude(0).cast<float>(), feed.tr.position(0).cast<float>(),
+                           feed.tr.velocity(0).cast<float>()),
+            Status::ok);
+  double worst = 0;
+  for (int k = 1; k <= 4000; ++k) {
+    const double t = k * feed.dt;
+    est.push(feed.imu<float>(k));
+    if (k % 10 == 0) est.push(feed.compass<float>(t));
+    if (k % 100 == 0) est.push(feed.gps<float>(t));
+    const auto& e = est.step(SensorFeed::us(t));
+    if (k % 100 != 0 || t < 10.0) continue;
+    const Eigen::Matrix<double, 15, 15> P = est.coupled_filter().covariance().cast<double>();
+    using Llt = Eigen::LLT<Eigen::Matrix<double, 15, 15>>;
+    ASSERT_EQ(Llt(P).info(), Eigen::Success) << t;
+    const double ea = feed.tr.attitude(t).angle_to(e.attitude.cast<double>());
+    const double ep = (e.position.cast<double>() - feed.tr.position(t)).norm();
+    worst = std::max({worst, ea / std::sqrt(P.block<3, 3>(0, 0).trace()), ep / std::sqrt(P.block<3, 3>(6, 6).trace())});
+  }
+  std::printf("  float: the largest error over its 3-axis sigma %.2f\n", worst);
+  EXPECT_LT(worst, 4.0);
+  EXPECT_EQ(est.estimate().covariance_repairs, 0u);
+  EXPECT_EQ(est.estimate().mode, EstimatorMode::navigating);
 }
 
 TEST(EstimatorCoupled, RefusedWhereItIsNotValid) {

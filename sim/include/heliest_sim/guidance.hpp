@@ -13,8 +13,22 @@
 
 namespace heliest_sim {
 
+// The reference routes (all start with a hover leg at the origin, heading north):
+//   legs   the square of hover and cruise legs below;
+//   turn   speed up north at `acceleration` to cruise_speed, then a coordinated turn to the right at
+//          `bank` for ever (radius V^2 / (g tan bank)), its turn rate rolled in over roll_in seconds;
+//   dash   speed up north at `acceleration` to cruise_speed, cruise for cruise_leg, a quick stop at
+//          stop_deceleration, then hover.
+// The manoeuvres with sustained acceleration in which a tilt sensor reads the vehicle's
+// acceleration beside gravity (issue 14): the turn's 30 deg of bank, the dash's start and stop.
+enum class Route { kLegs, kTurn, kDash };
+
 struct GuidanceConfig {
   bool enabled = false;
+  Route route = Route::kLegs;
+  double bank = 30.0 * heliest::deg;  // rad: turn
+  double roll_in = 3.0;               // s: turn
+  double stop_deceleration = 4.0;     // m/s^2: dash
   double hover_leg = 300.0;     // s
   double cruise_leg = 300.0;    // s
   double cruise_speed = 10.0;   // m/s
