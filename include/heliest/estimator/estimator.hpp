@@ -229,6 +229,11 @@ class Estimator {
   /// The vehicle's acceleration, fix to fix, from the aided velocity u_fix (variance var_u per axis)
   /// at t: what a tilt sensor reads beside gravity.
   void observe_gps_velocity(TimeUs t, const Vec3& u_fix, Scalar var_u);
+  /// The coupled filter's epoch of a sample at t inside step j back (j >= 0): the recorded attitude,
+  /// the nominal position and velocity at t, the time since (eq. I21); the biases the present ones.
+#ifndef HELIEST_NO_COUPLED
+  typename InsFilter<Scalar>::Epoch coupled_epoch(long j, TimeUs t) const;
+#endif
   /// A fix of the coupled mode at its time (inside step j back), through the health machine.
   void fuse_gps_coupled(const GpsSample<Scalar>& s, long j);
   /// An attitude sensor's update of the coupled filter at time t (the tilt sensor only as an aid).

@@ -91,12 +91,19 @@ Status Estimator<Scalar, I, A, H>::start_coupled(const GpsSample<Scalar>& s, con
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+auto Estimator<Scalar, I, A, H>::coupled_epoch(long j, TimeUs t) const -> typename InsFilter<Scalar>::Epoch {
+  typename InsFilter<Scalar>::Epoch at{ins_.state(), Scalar(0)};
+  at.x.q = history_.back(std::size_t(j)).q;
+  at.x.p = history_.position_at(j, t);
+  at.x.v = history_.velocity_at(j, t);
+  at.tau = history_.time_since(j, t);
+  return at;
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::fuse_gps_coupled(const GpsSample<Scalar>& s, long j) {
   SensorStatus& st = status(Sensor::gps);
-  typename InsFilter<Scalar>::Epoch at{ins_.state(), history_.time_since(j, s.time_us)};
-  at.x.q = history_.back(std::size_t(j)).q;
-  at.x.p = history_.position_at(j, s.time_us);
-  at.x.v = history_.velocity_at(j, s.time_us);
+  const typename InsFilter<Scalar>::Epoch at = coupled_epoch(j, s.time_us);
   const auto x0 = ins_.state();
   const bool with_velocity = s.velocity_sigma > Scalar(0);
   const Scalar sd = s.sigma_down > Scalar(0) ? s.sigma_down : s.sigma;
@@ -129,13 +136,7 @@ void Estimator<Scalar, I, A, H>::fuse_coupled(Sensor k, TimeUs t, const Update& 
   if (k == Sensor::inclinometer && !config_.coupled.tilt_aid) return count(st, Status::not_used, st.unused);
   const long j = history_.at_or_after(t);
   if (j > 0) ++st.late;
-  typename InsFilter<Scalar>::Epoch at{ins_.state(), Scalar(0)};
-  if (j > 0) {
-    at.x.q = history_.back(std::size_t(j)).q;
-    at.x.p = history_.position_at(j, t);
-    at.x.v = history_.velocity_at(j, t);
-    at.tau = history_.time_since(j, t);
-  }
+  const typename InsFilter<Scalar>::Epoch at = j > 0 ? coupled_epoch(j, t) : ins_.now();
   ins_.at(at);
   const Quat q0 = ins_.state().q;
   const bool fused = fuse_with_health(k, ins_, [&](auto& f) { return update(f, at.x.q); });
