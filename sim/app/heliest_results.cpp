@@ -41,10 +41,17 @@ void print_tables(const MonteCarloConfig& c, const MonteCarloResult& r) {
               static_cast<unsigned long long>(c.first_seed),
               static_cast<unsigned long long>(c.first_seed + static_cast<std::uint64_t>(c.seeds) - 1), r.threads,
               r.wall);
-  std::printf("scenario: %.1f s, step to theta %.0f, phi %.0f deg at %.1f s; estimator aligned from %s; "
-              "errors from t = %.1f s; mean (sd) over seeds\n",
-              c.scenario.duration, c.scenario.theta_cmd / heliest::deg, c.scenario.phi_cmd / heliest::deg,
-              c.scenario.step_start, to_string(c.scenario.alignment), c.settle);
+  const ScenarioConfig& s = c.scenario;
+  if (s.guidance.enabled) {
+    const char* route = s.guidance.route == Route::kTurn ? "turn" : s.guidance.route == Route::kDash ? "dash" : "legs";
+    std::printf("scenario: %.1f s, guidance %s (bank %.0f deg, %.1f m/s, hover %.0f s)", s.duration, route,
+                s.guidance.bank / heliest::deg, s.guidance.cruise_speed, s.guidance.hover_leg);
+  } else {
+    std::printf("scenario: %.1f s, step to theta %.0f, phi %.0f deg at %.1f s", s.duration,
+                s.theta_cmd / heliest::deg, s.phi_cmd / heliest::deg, s.step_start);
+  }
+  std::printf("; %s filters aligned from %s; errors from t = %.1f s; mean (sd) over seeds\n",
+              heliest::to_string(estimator_settings(s).filter), to_string(s.alignment), c.settle);
   const char* quantities[4][3] = {{"attitude", "deg", "phi,theta,psi"}, {"gyro_bias", "deg/s", "p,q,r"},
                                   {"position", "m", "north,east,down"}, {"velocity", "m/s", "vn,ve,vd"}};
   // The full accuracy table for the filters in the loop (the paper's setup), or the first source run.
@@ -81,10 +88,11 @@ void print_tables(const MonteCarloConfig& c, const MonteCarloResult& r) {
     const MetricSummary *tm = find(f, "tracking.theta.max.deg"), *pm = find(f, "tracking.phi.max.deg");
     std::printf("  tracking theta, phi (deg, from the step start): RMS %.4f (%.3g), %.4f (%.3g); max %.4f, %.4f\n",
                 tr->mean, tr->sd, pr->mean, pr->sd, tm->mean, pm->mean);
-    std::printf("  consistency (95%% chi-square bounds):\n");
+    std::printf("  consistency (95%% and 99.9%% chi-square bounds):\n");
     for (const ConsistencySummary& cs : f.consistency) {
-      std::printf("    %-18s dof %d  average %8.3f  bounds [%6.3f, %6.3f]  %-7s (%ld %s)\n", cs.name.c_str(), cs.dof,
-                  cs.average, cs.lower, cs.upper, cs.inside() ? "inside" : "OUTSIDE", cs.samples,
+      std::printf("    %-22s dof %2d  average %8.3f  95%% [%6.3f, %6.3f] %-7s  99.9%% [%6.3f, %6.3f] %-7s (%ld %s)\n",
+                  cs.name.c_str(), cs.dof, cs.average, cs.lower, cs.upper, cs.inside() ? "inside" : "OUTSIDE",
+                  cs.lower999, cs.upper999, cs.inside999() ? "inside" : "OUTSIDE", cs.samples,
                   cs.name.rfind("nis.", 0) == 0 ? "updates" : "runs");
     }
   }

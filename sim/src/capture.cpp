@@ -93,6 +93,15 @@ void CaptureRecorder::add(const SensorSample& sample) {
             acc.horizontal = acc.vertical = options_.gps_sigma;
             writer_.add(s.t_arrival, acc);
           }
+          if (s.velocity_sigma > 0) {  // the fix's velocity (4006), before it with its time tag
+            can::GpsVelocity v;
+            v.time_tag = m.time_tag;
+            v.velocity_north = s.velocity[0];
+            v.velocity_east = s.velocity[1];
+            v.velocity_down = s.velocity[2];
+            v.accuracy = s.velocity_sigma;
+            writer_.add(s.t_arrival, v);
+          }
           writer_.add(s.t_arrival, m);
         }
       },

@@ -96,6 +96,14 @@ const Spec kSpecs[] = {
          if (v == heliest::to_string(m)) return o.scenario.filter = m, true;
        return fail(e, k, v, "one of decoupled, coupled");
      }},
+    {"tilt-aid", nullptr, kEstimator,
+     "the coupled mode fuses the tilt sensor too ([coupled] tilt_aid) when the settings are matched to the sensors",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       if (v == "true" || v == "1" || v == "yes") o.scenario.tilt_aid = true;
+       else if (v == "false" || v == "0" || v == "no") o.scenario.tilt_aid = false;
+       else return fail(e, k, v, "true/false");
+       return true;
+     }},
     {"align", "HOW", kRun,
      "estimator start: sensors (aligns from the first samples, default) or truth (filters and dead reckoning "
      "start at the true state)",
@@ -133,6 +141,9 @@ const Spec kSpecs[] = {
     {"sigma-attitude", "S", kSensors, "compass and inclinometer noise, rad (default 0.01)",
      HELIEST_NUMBER(scenario.sensors.sigma_attitude, 1.0)},
     {"sigma-gps", "S", kSensors, "GPS position noise, m (default 0.07)", HELIEST_NUMBER(scenario.sensors.sigma_gps, 1.0)},
+    {"sigma-gps-velocity", "S", kSensors,
+     "GPS velocity noise, m/s per axis, reported with each fix; 0: fixes without velocity, the paper's (default 0)",
+     HELIEST_NUMBER(scenario.sensors.sigma_gps_velocity, 1.0)},
     {"pendulous", nullptr, kSensors, "inclinometers sense the direction of specific force",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
        InclinometerMode& m = o.scenario.sensors.inclinometer_mode;

@@ -114,7 +114,8 @@ std::string timeseries_row(const StepRecord& r) {
 
 std::string samples_header() {
   return "sensor,t_valid[s],t_arrival[s],interval[s],dtheta_x[rad],dtheta_y[rad],dtheta_z[rad],dv_x[m/s],"
-         "dv_y[m/s],dv_z[m/s],roll[rad],pitch[rad],yaw[rad],north[m],east[m],down[m]\n";
+         "dv_y[m/s],dv_z[m/s],roll[rad],pitch[rad],yaw[rad],north[m],east[m],down[m],v_north[m/s],v_east[m/s],"
+         "v_down[m/s],sd_velocity[m/s]\n";
 }
 
 std::string samples_row(const SensorSample& sample) {
@@ -131,19 +132,25 @@ std::string samples_row(const SensorSample& sample) {
       put(s, v.dt);
       put(s, v.delta_theta);
       put(s, v.delta_velocity);
-      blank(s, 6);
+      blank(s, 10);
     } else if constexpr (std::is_same_v<T, InclinometerSample>) {
       blank(s, 7);
       put(s, v.roll);
       put(s, v.pitch);
-      blank(s, 4);
+      blank(s, 8);
     } else if constexpr (std::is_same_v<T, CompassSample>) {
       blank(s, 9);
       put(s, v.yaw);
-      blank(s, 3);
+      blank(s, 7);
     } else {
       blank(s, 10);
       put(s, v.position);
+      if (v.velocity_sigma > 0) {
+        put(s, v.velocity);
+        put(s, v.velocity_sigma);
+      } else {
+        blank(s, 4);
+      }
     }
   }, sample);
   s += '\n';

@@ -86,6 +86,10 @@ void EstimatorObserver::on_sample(const SensorSample& sample) {
       heliest::GpsSample<double> s;
       s.time_us = us;
       s.position = v.position;
+      if (v.velocity_sigma > 0) {
+        s.velocity = v.velocity;
+        s.velocity_sigma = v.velocity_sigma;
+      }
       estimator_.push(s);
     }
   }, sample);

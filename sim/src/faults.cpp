@@ -48,6 +48,7 @@ void hold(SensorSample& s, const SensorSample& held) {
           v.yaw = h.yaw;
         } else {
           v.position = h.position;
+          v.velocity = h.velocity;
         }
       },
       s);

@@ -79,7 +79,8 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   sc.seed = seed;
   sc.feedback = f;
   const Model model;
-  EstimatorObserver est(sc.sensors, sc.alignment);
+  EstimatorObserver est(estimator_settings(sc), sc.alignment);
+  const bool coupled = est.estimator().config().filter == heliest::FilterMode::coupled;
   DeadReckoningObserver dr(est);
   ScenarioRunner runner(model, sc);
   runner.set_observer(FeedbackSource::kEstimator, &est);
@@ -89,7 +90,11 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   SourceErrors m_filter, m_dead, m_raw;  // the manoeuvre alone: from the step start
   ErrorStats<2> tracking;
   ChiSquareSum nees6{"nees.attitude6", 6}, nees3{"nees.attitude3", 3}, nees_t{"nees.translation6", 6};
-  ChiSquareSum nis_incl{"nis.inclinometer", 2}, nis_compass{"nis.compass", 1}, nis_gps{"nis.gps", 3};
+  // The coupled mode's filter: all 15 states, attitude alone, velocity and position.
+  ChiSquareSum nees15{"nees.coupled15", 15}, nees_ca{"nees.coupled_attitude3", 3}, nees_cn{"nees.coupled_nav6", 6};
+  ChiSquareSum nis_incl{"nis.inclinometer", 2}, nis_compass{"nis.compass", 1};
+  // A fix of the coupled mode with velocity is one 6-row update.
+  ChiSquareSum nis_gps{"nis.gps", coupled && sc.sensors.sigma_gps_velocity > 0 ? 6 : 3};
   std::uint32_t seen[3] = {0, 0, 0};
   const double track_from = sc.guidance.enabled ? c.settle : sc.step_start;
   const Vec3 zero = Vec3::Zero();
@@ -121,7 +126,20 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
     if (r.estimate && e) filter.add(*r.estimate, &e->gyro_bias, truth);
     if (r.dead_reckoning) dead.add(*r.dead_reckoning, &zero, truth);
     if (r.raw) raw.add(*r.raw, &zero, truth);
-    if (e) {
+    if (e && coupled) {
+      // The coupled filter's error state (docs/ins.md, section 1): true = estimate (+) error. The
+      // simulated accelerometers have no bias.
+      const heliest::InsFilter<double>& ins = est.estimator().coupled_filter();
+      if (!ins.initialised()) return;
+      const auto& x = ins.state();
+      Eigen::Matrix<double, 15, 1> d;
+      d << jpl_quaternion(r.truth.q_nb).small_angle_from(x.q), r.v_n - x.v, r.truth.p_n - x.p, r.gyro_bias - x.gyro_bias,
+          -x.accel_bias;
+      const Eigen::Matrix<double, 15, 15>& P = ins.covariance();
+      add_nees<15>(d, P, nees15);
+      add_nees<3>(d.head<3>(), P.topLeftCorner<3, 3>(), nees_ca);
+      add_nees<6>(d.segment<6>(3), P.block<6, 6>(3, 3), nees_cn);
+    } else if (e) {
       // Error states as the filters define them: q = dq(delta-theta) (x) q_hat, b = b_hat + delta-b;
       // delta-r = r_m - r_t, delta-u = u_m - u_t (eqs. 1-2).
       const auto& P_a = est.estimator().attitude_filter().covariance();
@@ -154,7 +172,13 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   out.metrics.push_back({"tracking.theta.max.deg", tmax(0)});
   out.metrics.push_back({"tracking.phi.max.deg", tmax(1)});
   out.metrics.push_back({"run.max_speed.max.mps", s.max_speed});
-  out.consistency = {nees6, nees3, nees_t, nis_incl, nis_compass, nis_gps};
+  if (coupled) {
+    // The tilt sensor is fused only as the mode's optional aid.
+    out.consistency = {nees15, nees_ca, nees_cn, nis_compass, nis_gps};
+    if (est.estimator().config().coupled.tilt_aid) out.consistency.push_back(nis_incl);
+  } else {
+    out.consistency = {nees6, nees3, nees_t, nis_incl, nis_compass, nis_gps};
+  }
   return out;
 }
 
@@ -203,6 +227,8 @@ FeedbackSummary summarise(FeedbackSource f, const std::vector<const RunResult*>&
       cs.average = sum / k;
       cs.lower = heliest::chi_square_quantile(0.025, cs.dof * k) / k;
       cs.upper = heliest::chi_square_quantile(0.975, cs.dof * k) / k;
+      cs.lower999 = heliest::chi_square_quantile(0.0005, cs.dof * k) / k;
+      cs.upper999 = heliest::chi_square_quantile(0.9995, cs.dof * k) / k;
     }
     fs.consistency.push_back(cs);
   }
@@ -265,13 +291,21 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
       {"gyro_bias_x_deg_s", n.gyro_initial_bias.x() / deg}, {"gyro_bias_y_deg_s", n.gyro_initial_bias.y() / deg},
       {"gyro_bias_z_deg_s", n.gyro_initial_bias.z() / deg}, {"sigma_q_m_s_rts", n.sigma_q},
       {"sigma_attitude_rad", n.sigma_attitude}, {"sigma_gps_m", n.sigma_gps},
-      {"guidance", s.guidance.enabled ? 1.0 : 0.0}};
+      {"sigma_gps_velocity_m_s", n.sigma_gps_velocity}, {"guidance", s.guidance.enabled ? 1.0 : 0.0},
+      {"bank_deg", s.guidance.bank / deg}, {"cruise_speed_m_s", s.guidance.cruise_speed},
+      {"acceleration_m_s2", s.guidance.acceleration}, {"hover_leg_s", s.guidance.hover_leg}};
   for (const auto& [k, v] : settings) {
     j += "    " + quoted(k) + ": ";
     put_number(j, v);
     j += ",\n";
   }
   j += "    \"alignment\": " + quoted(to_string(s.alignment)) + ",\n";
+  j += "    \"filter\": " + quoted(heliest::to_string(s.estimator ? s.estimator->filter : s.filter)) + ",\n";
+  const char* route = !s.guidance.enabled                    ? "off"
+                      : s.guidance.route == Route::kTurn ? "turn"
+                      : s.guidance.route == Route::kDash ? "dash"
+                                                         : "legs";
+  j += std::string("    \"route\": ") + quoted(route) + ",\n";
   j += std::string("    \"inclinometers\": ") +
        quoted(n.inclinometer_mode == InclinometerMode::kPendulous ? "pendulous" : "attitude") + "\n  },\n";
   j += "  \"seeds\": [";
@@ -306,7 +340,12 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
       put_number(j, cs.lower);
       j += ", \"upper\": ";
       put_number(j, cs.upper);
+      j += ", \"lower999\": ";
+      put_number(j, cs.lower999);
+      j += ", \"upper999\": ";
+      put_number(j, cs.upper999);
       j += ", \"samples\": " + std::to_string(cs.samples) + ", \"inside\": " + (cs.inside() ? "true" : "false");
+      j += std::string(", \"inside999\": ") + (cs.inside999() ? "true" : "false");
       j += k + 1 < f.consistency.size() ? "},\n" : "}\n";
     }
     j += i + 1 < r.summaries.size() ? "     }},\n" : "     }}\n";

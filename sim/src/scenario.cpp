@@ -100,6 +100,7 @@ std::string validate(const ScenarioConfig& c) {
   nonneg("sigma-q", c.sensors.sigma_q);
   nonneg("sigma-attitude", c.sensors.sigma_attitude);
   nonneg("sigma-gps", c.sensors.sigma_gps);
+  nonneg("sigma-gps-velocity", c.sensors.sigma_gps_velocity);
   nonneg("step-start", c.step_start);
   nonneg("step-duration", c.step_duration);
   if (!c.sensors.gyro_initial_bias.allFinite()) e << "gyro-bias must be finite; ";
@@ -128,6 +129,7 @@ heliest::EstimatorConfig<double> estimator_settings(const ScenarioConfig& c) {
   if (c.estimator) return *c.estimator;
   heliest::EstimatorConfig<double> e = estimator_config(c.sensors, c.alignment);
   e.filter = c.filter;
+  e.coupled.tilt_aid = c.tilt_aid;
   return e;
 }
 

@@ -32,6 +32,7 @@ SensorSuite::SensorSuite(const SensorConfig& c, std::uint64_t seed)
       incl_rng_(seed, 3),
       compass_rng_(seed, 4),
       gps_rng_(seed, 5),
+      gps_velocity_rng_(seed, 6),
       bias_(c.gyro_initial_bias) {}
 
 ImuSample SensorSuite::imu(const SensorTruth& truth) {
@@ -107,6 +108,11 @@ void SensorSuite::sample(const SensorTruth& truth, std::vector<SensorSample>& ou
     s.t_valid = t;
     s.t_arrival = t + c_.gps_latency;
     s.position = truth.state.p_n + c_.sigma_gps * normal3(gps_rng_);
+    if (c_.sigma_gps_velocity > 0) {
+      // The velocity over the ground: the air is still (rigid_body.hpp), so the body's velocity in NED.
+      s.velocity_sigma = c_.sigma_gps_velocity;
+      s.velocity = truth.state.q_nb * truth.state.v_b + c_.sigma_gps_velocity * normal3(gps_velocity_rng_);
+    }
     out.emplace_back(s);
   }
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The report generators refuse a work tree with uncommitted changes (tools/results/provenance.py),
-and refuse a non-finite statistic (null in heliest-results' JSON) instead of passing it as a goal met.
+and refuse a non-finite statistic (null in heliest-results' JSON) instead of passing it as a goal met;
+make_manoeuvres.py's goal checks fail on a missed goal.
 
 Oracle: git repositories built here, whose state (clean, a tracked file changed, a staged change,
 an untracked file, an ignored file) is known by construction; the generators tools/make-report and
@@ -30,7 +31,8 @@ class Repo:
 
     def __init__(self):
         self.dir = Path(tempfile.mkdtemp(prefix="heliest-provenance-"))
-        for rel in ("tools/make-report", "tools/make-performance", "tools/results/provenance.py"):
+        for rel in ("tools/make-report", "tools/make-performance", "tools/make-manoeuvres",
+                    "tools/results/provenance.py"):
             dst = self.dir / rel
             dst.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(ROOT / rel, dst)
@@ -133,6 +135,16 @@ class Generators(unittest.TestCase):
         r = self.generator("make-report", "--no-build", "--quick")
         self.assertIn("not built", r.stderr)
 
+    def test_make_manoeuvres_refuses(self):
+        r = self.generator("make-manoeuvres", "--no-build")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("uncommitted changes", r.stderr)
+
+    def test_make_manoeuvres_allow_dirty_goes_on(self):
+        r = self.generator("make-manoeuvres", "--no-build", "--allow-dirty")
+        self.assertNotEqual(r.returncode, 3, r.stderr)
+        self.assertIn("not built", r.stderr)
+
     def test_make_performance_refuses(self):
         r = self.generator("make-performance")
         self.assertEqual(r.returncode, 3, r.stderr)
@@ -173,6 +185,78 @@ class ReportRefusesNonFinite(unittest.TestCase):
     def test_finite_gets_past_the_refusal(self):
         r = self.check("0.01")
         self.assertNotIn("not finite", r.stderr)
+
+
+class ManoeuvreGoals(unittest.TestCase):
+    """make_manoeuvres.py check on results made here: every case at a value known to meet the goals
+    passes; one coupled NEES outside its 99.9 % bounds, a coupled attitude RMS above 0.1 deg, a
+    coupled mode less accurate than the decoupled one in the paper's scenario, or a missing case fail."""
+
+    def setUp(self):
+        sys.path.insert(0, str(ROOT / "tools" / "results"))
+        import make_manoeuvres
+        self.mm = make_manoeuvres
+        self.dir = Path(tempfile.mkdtemp(prefix="heliest-manoeuvres-"))
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def write(self, rms=0.05, nees_scale=1.0, paper_ratio=0.9, drop=None):
+        import json
+        for case, scenario, tilt, mode in self.mm.CASES:
+            if case == drop:
+                continue
+            att = rms * (paper_ratio if mode == "coupled + tilt aid" else 1.0)
+            m = {}
+            for q, axes in (("attitude", ("phi", "theta", "psi")), ("position", ("north", "east", "down")),
+                            ("velocity", ("vn", "ve", "vd")), ("gyro_bias", ("p", "q", "r"))):
+                for a in axes:
+                    for group in ("filter", "raw"):
+                        for stat in ("rms", "max"):
+                            m[f"{group}.{q}.{stat}.{a}"] = {"mean": att, "sd": 0.01, "min": 0, "max": 1}
+            cons = {}
+            for name in self.mm.NEES[mode]:
+                dof = int("".join(c for c in name if c.isdigit()))  # "nees.coupled15": 15
+                # Bounds of about the 99.9 % ones for 50 runs
+                cons[name] = {"dof": dof, "average": dof * nees_scale, "lower999": 0.7 * dof, "upper999": 1.4 * dof,
+                              "inside999": 0.7 * dof <= dof * nees_scale <= 1.4 * dof, "samples": 50}
+            doc = {"seeds": list(range(1, 51)), "feedback": [
+                {"source": "estimator", "runs": 50, "failed": 0, "failures": [], "metrics": m, "consistency": cons}]}
+            (self.dir / f"{case}.json").write_text(json.dumps(doc))
+
+    def check(self):
+        return run([sys.executable, str(ROOT / "tools/results/make_manoeuvres.py"), "check", str(self.dir)], self.dir)
+
+    def test_goals_met(self):
+        self.write()
+        r = self.check()
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertNotIn("MISSED", r.stdout)
+
+    def test_nees_outside_fails(self):
+        self.write(nees_scale=2.0)
+        r = self.check()
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("MISSED turn, paper tilt sensor: nees.coupled15", r.stdout)
+
+    def test_attitude_above_the_goal_fails(self):
+        self.write(rms=0.2)
+        r = self.check()
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("MISSED turn, paper tilt sensor: coupled attitude RMS phi", r.stdout)
+
+    def test_coupled_less_accurate_in_the_papers_scenario_fails(self):
+        self.write(paper_ratio=1.2)
+        r = self.check()
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("MISSED paper: coupled (tilt aid) / decoupled", r.stdout)
+
+    def test_missing_case_is_named(self):
+        self.write(drop="dash-paper-coupled")
+        r = self.check()
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("missing results: dash-paper-coupled", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
 
 
 if __name__ == "__main__":

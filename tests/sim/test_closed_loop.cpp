@@ -183,7 +183,8 @@ TEST(Cli, HelpListsEveryOption) {
                            "--phi-cmd", "--psi-cmd", "--h-cmd", "--step-start", "--step-duration", "--control-rate",
                            "--log-rate", "--imu-rate", "--inclinometer-rate", "--compass-rate", "--gps-rate",
                            "--gps-latency", "--sigma-r", "--sigma-w", "--gyro-bias", "--sigma-q", "--sigma-attitude",
-                           "--sigma-gps", "--pendulous", "--guidance", "--hover-leg", "--cruise-leg", "--cruise-speed",
+                           "--sigma-gps", "--sigma-gps-velocity", "--pendulous", "--tilt-aid", "--guidance",
+                           "--hover-leg", "--cruise-leg", "--cruise-speed",
                            "--fault", "--can-drop", "--can-corrupt", "--can-fault-seed", "--out", "--samples",
                            "--capture", "--capture-raw", "--origin", "--interface"}) {
     EXPECT_NE(h.find(flag), std::string::npos) << flag;

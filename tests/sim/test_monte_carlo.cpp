@@ -61,6 +61,55 @@ TEST(MonteCarlo, SameResultForAnyThreadCountAndAlone) {
   EXPECT_NE(ja.find("\"filter.attitude.rms.phi\": {\"mean\": "), std::string::npos);  // results are in it
 }
 
+// The coupled mode is judged by its own filter: the NEES of the 15 states (and of the attitude, and
+// of velocity with position) against the true state, inside the 99.9 % bounds over the seeds in a
+// coordinated turn with GPS velocity; the same Monte Carlo with the accelerometers believed ten times
+// better than they are must fall outside (teeth).
+TEST(MonteCarlo, CoupledModeIsJudgedByItsOwnFilter) {
+  MonteCarloConfig c;
+  c.feedbacks = {FeedbackSource::kTruth};  // the same flight whatever the estimate
+  c.seeds = 6;
+  c.first_seed = 3;
+  c.settle = 25.0;
+  ScenarioConfig& s = c.scenario;
+  s.alignment = Alignment::kTruth;
+  s.filter = heliest::FilterMode::coupled;
+  s.sensors.sigma_gps_velocity = 0.05;
+  s.guidance.enabled = true;
+  s.guidance.route = Route::kTurn;
+  s.guidance.hover_leg = 10;
+  s.guidance.cruise_speed = 15;
+  s.guidance.acceleration = 1;
+  s.guidance.max_tilt = 40 * heliest::deg;
+  s.duration = 50;
+  ASSERT_EQ(validate(s), "");
+  const MonteCarloResult r = run_monte_carlo(c);
+  ASSERT_EQ(r.summaries.size(), 1u);
+  const FeedbackSummary& f = r.summaries.front();
+  ASSERT_EQ(f.runs, 6) << (f.failures.empty() ? "" : f.failures.front());
+  std::vector<std::string> names;
+  for (const ConsistencySummary& cs : f.consistency) {
+    names.push_back(cs.name);
+    EXPECT_EQ(cs.samples, cs.name.rfind("nis.", 0) == 0 ? cs.samples : 6) << cs.name;
+    std::printf("  %-24s dof %2d average %8.3f, 99.9 %% [%.3f, %.3f]\n", cs.name.c_str(), cs.dof, cs.average,
+                cs.lower999, cs.upper999);
+    EXPECT_TRUE(cs.inside999()) << cs.name << " " << cs.average;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"nees.coupled15", "nees.coupled_attitude3", "nees.coupled_nav6",
+                                             "nis.compass", "nis.gps"}));
+  EXPECT_EQ(f.consistency[4].dof, 6);  // position and velocity, one update
+
+  heliest::EstimatorConfig<double> wrong = estimator_settings(s);
+  wrong.translation.sigma_q /= 10;
+  c.scenario.estimator = wrong;
+  const MonteCarloResult w = run_monte_carlo(c);
+  ASSERT_EQ(w.summaries.front().runs, 6);
+  const ConsistencySummary& cw = w.summaries.front().consistency.front();
+  std::printf("  accelerometers believed 10x better: %s %.3f (upper bound %.3f)\n", cw.name.c_str(), cw.average,
+              cw.upper999);
+  EXPECT_GT(cw.average, cw.upper999);
+}
+
 TEST(MonteCarlo, SummariesAreTheStatisticsOfTheRuns) {
   const MonteCarloConfig c = small();
   const MonteCarloResult r = run_monte_carlo(c);

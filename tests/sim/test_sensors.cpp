@@ -180,5 +180,82 @@ TEST(Sensors, ImuIncrementsIntegrateTheTrueMotion) {
   EXPECT_EQ(imu.size(), 250u);
 }
 
+TEST(Sensors, GpsVelocityIsTheDerivativeOfThePosition) {
+  // Noise off: each fix's velocity equals the central difference of the true position around the
+  // fix (the position the simulator integrates, 1 ms either side), in a turn at 30 deg of bank.
+  const Model m;
+  ScenarioConfig c;
+  c.sensors.sigma_gps = 0;
+  c.sensors.sigma_gps_velocity = 1e-12;  // on, with no noise to speak of
+  c.dt = 1e-3;
+  c.log_rate = 1000;
+  c.duration = 40;
+  c.feedback = FeedbackSource::kTruth;
+  c.guidance.enabled = true;
+  c.guidance.route = Route::kTurn;
+  c.guidance.hover_leg = 2;
+  c.guidance.cruise_speed = 15;
+  c.guidance.acceleration = 1;
+  c.guidance.max_tilt = 40 * heliest::deg;  // above the 30 deg bank
+  std::vector<Vec3> position;
+  std::vector<GpsSample> fixes;
+  ScenarioRunner r(m, c);
+  r.on_record([&](const StepRecord& s) { position.push_back(s.truth.p_n); });
+  r.on_sample([&](const SensorSample& s) {
+    if (const auto* g = std::get_if<GpsSample>(&s)) fixes.push_back(*g);
+  });
+  const RunSummary run = r.run();
+  ASSERT_TRUE(run.ok) << run.message;
+  double worst = 0, fastest = 0;
+  for (const GpsSample& g : fixes) {
+    const long k = std::lround(g.t_valid * 1000);
+    if (k < 1 || k + 1 >= static_cast<long>(position.size())) continue;
+    ASSERT_EQ(g.velocity_sigma, 1e-12);
+    const Vec3 central = (position[k + 1] - position[k - 1]) / 2e-3;
+    worst = std::max(worst, (g.velocity - central).norm());
+    fastest = std::max(fastest, central.norm());
+  }
+  EXPECT_GE(fixes.size(), 39u);
+  EXPECT_GT(fastest, 14.0);  // the turn was flown
+  EXPECT_LT(worst, 1e-5);    // m/s: the difference's own error, |a'| h^2 / 6, is below 1e-6
+}
+
+TEST(Sensors, GpsVelocityNoiseHasItsSigmaAndItsOwnStream) {
+  SensorConfig with, without;
+  with.sigma_gps_velocity = 0.05;
+  SensorSuite a(with, 9), b(without, 9);
+  SensorTruth t;
+  std::vector<SensorSample> sa, sb;
+  double sum = 0, sum2 = 0;
+  long n = 0;
+  for (long k = 0; k <= 400000; ++k) {  // 4000 s at 100 Hz, at rest
+    t.t = k * 1e-2;
+    sa.clear();
+    sb.clear();
+    a.sample(t, sa);
+    b.sample(t, sb);
+    ASSERT_EQ(sa.size(), sb.size());
+    for (std::size_t i = 0; i < sa.size(); ++i) {
+      if (const auto* g = std::get_if<GpsSample>(&sa[i])) {
+        const auto& h = std::get<GpsSample>(sb[i]);
+        // The velocity's own stream: the position (and every other sample) as without it.
+        ASSERT_EQ(g->position, h.position);
+        ASSERT_EQ(h.velocity_sigma, 0.0);
+        ASSERT_EQ(g->velocity_sigma, 0.05);
+        sum += g->velocity.sum();
+        sum2 += g->velocity.squaredNorm();
+        n += 3;
+      } else if (const auto* imu = std::get_if<ImuSample>(&sa[i])) {
+        ASSERT_EQ(imu->delta_theta, std::get<ImuSample>(sb[i]).delta_theta);
+        ASSERT_EQ(imu->delta_velocity, std::get<ImuSample>(sb[i]).delta_velocity);
+      }
+    }
+  }
+  ASSERT_EQ(n, 3 * 4001);
+  // 12 003 values: the mean's sigma is 0.05 / 110, the sd's relative sigma 1 / sqrt(2 n) = 0.65 %.
+  EXPECT_LT(std::abs(sum / n), 4 * 0.05 / std::sqrt(static_cast<double>(n)));
+  EXPECT_NEAR(std::sqrt(sum2 / n) / 0.05, 1.0, 0.026);
+}
+
 }  // namespace
 }  // namespace heliest_sim

@@ -21,6 +21,8 @@ from heliest_tools.real_data import PEER_MADGWICK_GAIN, PEERS, run_log
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The goals of issue 12, stated for the calm logs and the SITL log with the MEMS preset.
 GOAL_ATTITUDE_RMS_DEG = 0.5
+# Issue 14's goal for the coupled mode on the real logs.
+GOAL_COUPLED_ATTITUDE_RMS_DEG = 1.0
 # The logs the goals are stated for: the calm real ones and the SITL ones (the README of the folder).
 CALM_AND_SITL = ("sample.ulg", "sample_log_small.ulg", "sample_logging_tagged_and_default_params.ulg",
                  "sample_px4_events.ulg")
@@ -249,6 +251,31 @@ def write_report(path, results, commit, preset):
         w(f"| `{r['log']}` | {against} | {fmt(a['attitude_deg']['rms'])} | {fmt(pos)} / {fmt(eph)} | {resets} | "
           f"{', '.join(failed) or 'none'} | {'yes' if met else 'no'} |")
     w("")
+    w("The Estimator's two modes on the same logs (issue 14): the decoupled filters above, and the coupled "
+      "mode (`[estimator] filter = \"coupled\"`, the same settings otherwise, the navigation frame at PX4's "
+      "local origin, the GPS antenna's lever arm from the log's EKF2 parameters), which navigates from the "
+      f"first GPS fix. Goal: attitude within {GOAL_COUPLED_ATTITUDE_RMS_DEG} deg RMS of PX4's EKF2 (of "
+      "ground truth in a SITL log), no reset. Attitude / tilt / heading RMS [deg]:")
+    w("")
+    w("| log | against | decoupled | coupled | coupled horizontal RMS [m] | coupled GPS | coupled resets "
+      "(att./transl./re-init.) | met |")
+    w("|---|---|---|---|---|---|---|---|")
+    for r in results:
+        if "error" in r:
+            continue
+        cp = r.get("coupled") or {"error": "not run"}
+        key, against = ("vs_groundtruth", "ground truth") if "vs_groundtruth" in r else ("vs_reference",
+                                                                                         r["reference_source"])
+        if "error" in cp:
+            w(f"| `{r['log']}` | {against} | {cell(r[key])} | {cp['error']} | | | | |")
+            continue
+        a, c = cp[key], cp.get("counts", {})
+        resets = [c.get(k) for k in ("attitude_resets", "translation_resets", "reinitialisations")]
+        met = a["attitude_deg"]["rms"] <= GOAL_COUPLED_ATTITUDE_RMS_DEG and sum(x or 0 for x in resets) == 0
+        w(f"| `{r['log']}` | {against} | {cell(r[key])} | {cell(a)} | {fmt(a.get('horizontal_m', {}).get('rms'))} | "
+          f"{counts_cell(c, 'gps')} | {'/'.join('-' if x is None else str(x) for x in resets)} | "
+          f"{'yes' if met else 'no'} |")
+    w("")
     w("## What the logs say")
     w("")
     for r in results:
@@ -290,6 +317,16 @@ def write_report(path, results, commit, preset):
         for line in r["run_stderr"].strip().splitlines():
             w(line.replace(r["work_dir"] + os.sep, ""))  # the scratch folder is no part of the result
         w("```")
+        cp = r.get("coupled") or {}
+        if cp.get("run_stderr"):
+            w("")
+            w(f"The coupled mode's (lever arm {', '.join(f'{x:.3f}' for x in cp['lever_arm'])} m: "
+              f"{cp['lever_arm_from']}):")
+            w("")
+            w("```")
+            for line in cp["run_stderr"].strip().splitlines():
+                w(line.replace(r["work_dir"] + os.sep, ""))
+            w("```")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
 

@@ -58,6 +58,19 @@ def declination_deg(log_path, gps_csv_rows=None):
     return 0.0, "none in the log (no GPS, no declination parameter): 0"
 
 
+def gps_lever_arm(log_path):
+    """(the GPS antenna from the IMU in body axes, m; where it came from) from the log's EKF2 parameters
+    (EKF2_GPS_POS_* and EKF2_IMU_POS_*: each from the vehicle's reference point, forward-right-down
+    as heliest's body axes); zeros when the log has none."""
+    from pyulog import ULog
+
+    p = ULog(log_path).initial_parameters
+    if not any(f"EKF2_GPS_POS_{a}" in p for a in "XYZ"):
+        return [0.0, 0.0, 0.0], "none in the log: 0"
+    arm = [float(p.get(f"EKF2_GPS_POS_{a}", 0.0)) - float(p.get(f"EKF2_IMU_POS_{a}", 0.0)) for a in "XYZ"]
+    return arm, "the log's EKF2_GPS_POS_* less EKF2_IMU_POS_*"
+
+
 def field_check(m, ref):
     """The magnetometer's field seen through the reference's attitude: its strength (gauss) and dip
     (deg, down positive), medians over the log. Against the World Magnetic Model's at the place, a
@@ -248,10 +261,47 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
             res["peers_skipped"] = ("not run: the peers take IMU increments (kind imu) and magnetometer "
                                     "samples, and the sensor CSV lacks one of them")
     gt = stem + ".groundtruth.csv"
-    if os.path.exists(gt):
-        truth = read_reference_csv(gt)[0]
+    truth = read_reference_csv(gt)[0] if os.path.exists(gt) else None
+    if truth is not None:
         res["vs_groundtruth"] = agreement(est, truth)
         res["px4_vs_groundtruth"] = agreement(reference_as_estimate(ref), truth)
+    if gps and len(gps["time_us"]):
+        # The navigation frame where PX4's local frame has its origin, else (heliest-run's own
+        # origin then) at the first fix.
+        frame = origin or (float(gps["lat_deg"][0]), float(gps["lon_deg"][0]), float(gps["alt_m"][0]))
+        res["coupled"] = run_coupled(stem, preset, overrides, cmd, frame, log_path, ref, truth)
+    else:
+        res["coupled"] = {"error": "not run: no GPS fix in the log (the coupled mode navigates from the first)"}
+    return res
+
+
+def run_coupled(stem, preset, overrides, cmd, origin, log_path, ref, truth):
+    """The same log through the coupled mode ([estimator] filter = "coupled"): the same settings, with
+    the navigation frame's latitude and height those of origin (lat deg, lon deg, alt m: gravity and
+    the Earth's rate there) and the GPS antenna's lever arm from the log's parameters."""
+    arm, arm_from = gps_lever_arm(log_path)
+    co = {**overrides, "estimator": {**overrides["estimator"], "filter": "coupled"},
+          # (the origin's altitude as the height: PX4's is above mean sea level, tens of metres off the
+          # ellipsoid, 1e-4 m/s^2 of gravity)
+          "coupled": {"latitude": math.radians(float(origin[0])), "height": float(origin[2]), "lever_arm": arm}}
+    settings = stem + ".coupled.toml"
+    write_toml(settings, settings_for(preset, co),
+               [f"as {os.path.basename(stem)}.settings.toml, in the coupled mode; lever arm: {arm_from}"])
+    out_csv = stem + ".coupled.estimate.csv"
+    ccmd = [c if c != stem + ".settings.toml" else settings for c in cmd]
+    ccmd[ccmd.index("--out") + 1] = out_csv
+    run = subprocess.run(ccmd, capture_output=True, text=True)
+    res = {"run_stderr": run.stderr, "command": ccmd, "lever_arm": arm, "lever_arm_from": arm_from}
+    if run.returncode != 0:
+        res["error"] = f"heliest-run failed ({run.returncode}): {run.stderr.strip().splitlines()[-1:]}"
+        return res
+    res["counts"] = parse_summary(run.stderr)
+    est = read_estimate(out_csv)
+    res["vs_reference"] = agreement(est, ref)
+    res["vs_reference"].pop("series", None)
+    res["vs_reference"].pop("position_series", None)
+    if truth is not None:
+        res["vs_groundtruth"] = agreement(est, truth)
     return res
 
 

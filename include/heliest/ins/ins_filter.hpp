@@ -184,6 +184,13 @@ class InsFilter {
     return symmetric_part(out);
   }
 
+  /// Eq. I21: the prior at a late measurement's time, P_s = Phi^-1 (P - Q_d) Phi^-T over tau with the
+  /// last step's rate and force (lin) from the attitude and position recorded at that time.
+  Mat15 late_prior(const Epoch& at, ins::StepLinearisation<Scalar>& lin) const;
+  /// Eq. I21: a late update's covariance P and correction dx carried forward over tau, with Phi'
+  /// from the corrected attitude.
+  void carry_forward(const Epoch& at, ins::StepLinearisation<Scalar>& lin, Mat15& P, Vec15& dx) const;
+
   /// Injects an estimated error dx into the nominal state (q = dq(dtheta) (x) q_hat, the rest added).
   State injected(const Vec15& dx) const;
 
@@ -317,15 +324,7 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   // over tau with the last step's rate and force from the attitude and position at that time.
   const bool late = tau > Scalar(0);
   ins::StepLinearisation<Scalar> lin = last_lin_;
-  Mat15 prior = P_;
-  if (late) {
-    lin.R0 = at->x.q.body_to_nav();
-    lin.gradient = config_.nav.gravity_gradient(at->x.p);
-    lin.dt = tau;
-    const Mat15 Phi_inv = Eigen::PartialPivLU<Mat15>(ins::ins_transition(lin).dense()).inverse();
-    const Mat15 Q = ins::ins_process_noise(lin, imu_noise());
-    prior = symmetric_part(Mat15(Mat15(Phi_inv.lazyProduct(Mat15(P_ - Q))).lazyProduct(Phi_inv.transpose())));
-  }
+  const Mat15 prior = late ? late_prior(*at, lin) : P_;
   const Gain PHt = prior.lazyProduct(H.transpose());
   Eigen::LLT<Eigen::Matrix<Scalar, M, M>> llt;  // eq. I15
   if (const Status s = innovation_test(residual, H, PHt, R, gate, r, llt); s == Status::singular_innovation) {
@@ -341,14 +340,7 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   // from its time to the present (eqs. I13, I21).
   Mat15 P = joseph_form(prior, Mat15(K.lazyProduct(H)), Mat15(Gain(K.lazyProduct(R)).lazyProduct(K.transpose())));
   Vec15 dx = K * residual;
-  if (late) {
-    // Forward from the corrected attitude, as the steps after an on-time update would have gone:
-    // the prior came back along the uncorrected one, the path P was propagated on.
-    lin.R0 = (Quat::from_rotation_vector(Vec3(dx.template segment<3>(ins::kAtt))) * at->x.q).body_to_nav();
-    const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
-    P = ins::propagate_covariance(T, P, ins::ins_process_noise(lin, imu_noise()));
-    dx = T.dense() * dx;
-  }
+  if (late) carry_forward(*at, lin, P, dx);
   const State x = injected(dx);  // eq. I18
   if (!is_finite(P) || !is_finite(x.q.coeffs()) || !is_finite(x.v) || !is_finite(x.p))
     return invalid(r, Status::non_finite_input, counter);
@@ -356,6 +348,31 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   P_ = P;
   ++counter.accepted;
   return r;
+}
+
+// The two halves of a late update that do not depend on the measurement's size, kept out of
+// update<M> so that they are compiled once, not once per M.
+
+template <typename Scalar>
+typename InsFilter<Scalar>::Mat15 InsFilter<Scalar>::late_prior(const Epoch& at,
+                                                               ins::StepLinearisation<Scalar>& lin) const {
+  lin.R0 = at.x.q.body_to_nav();
+  lin.gradient = config_.nav.gravity_gradient(at.x.p);
+  lin.dt = at.tau;
+  const Mat15 Phi_inv = Eigen::PartialPivLU<Mat15>(ins::ins_transition(lin).dense()).inverse();
+  const Mat15 Q = ins::ins_process_noise(lin, imu_noise());
+  return symmetric_part(Mat15(Mat15(Phi_inv.lazyProduct(Mat15(P_ - Q))).lazyProduct(Phi_inv.transpose())));
+}
+
+template <typename Scalar>
+void InsFilter<Scalar>::carry_forward(const Epoch& at, ins::StepLinearisation<Scalar>& lin, Mat15& P,
+                                      Vec15& dx) const {
+  // Forward from the corrected attitude, as the steps after an on-time update would have gone: the
+  // prior came back along the uncorrected one, the path P was propagated on.
+  lin.R0 = (Quat::from_rotation_vector(Vec3(dx.template segment<3>(ins::kAtt))) * at.x.q).body_to_nav();
+  const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
+  P = ins::propagate_covariance(T, P, ins::ins_process_noise(lin, imu_noise()));
+  dx = T.dense() * dx;
 }
 
 template <typename Scalar>

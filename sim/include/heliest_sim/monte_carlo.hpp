@@ -70,16 +70,17 @@ struct MetricSummary {
   double mean = 0, sd = 0, min = 0, max = 0;  // over the seeds that ran
 };
 
-// ANEES / ANIS with their two-sided 95 % chi-square bounds. NEES: the mean over the N seeds of each
+// ANEES / ANIS with their two-sided 95 % (and 99.9 %) chi-square bounds. NEES: the mean over the N seeds of each
 // run's time average, bounds chi2(dof N)/N quantiles (time samples of one run are correlated, so only
 // the runs count as independent). NIS: innovations are white for a consistent filter, so the pooled
 // mean over all M updates, bounds from chi2(dof M)/M.
 struct ConsistencySummary {
   std::string name;
   int dof = 0;
-  double average = 0, lower = 0, upper = 0;
+  double average = 0, lower = 0, upper = 0, lower999 = 0, upper999 = 0;
   long samples = 0;  // N runs (NEES) or M updates (NIS)
   bool inside() const { return average >= lower && average <= upper; }
+  bool inside999() const { return average >= lower999 && average <= upper999; }
 };
 
 struct FeedbackSummary {

@@ -42,6 +42,7 @@ struct ScenarioConfig {
   FeedbackSource feedback = FeedbackSource::kTruth;
   // The library Estimator's mode when its settings are matched to the sensors (no --config file).
   heliest::FilterMode filter = heliest::FilterMode::decoupled;
+  bool tilt_aid = false;  // the coupled mode fuses the tilt sensor too ([coupled] tilt_aid)
   Alignment alignment = Alignment::kSensors;  // how the library's Estimator starts
   ControllerGains gains;
   // Long flights: when enabled, the guidance outer loop commands theta, phi and psi instead of the

@@ -37,9 +37,13 @@ struct CompassSample {  // yaw (rad), wrapped to [-pi, pi) (heliest::wrap_pi)
   double yaw = 0;
 };
 
-struct GpsSample {  // position fix, NED (m)
+// A position fix, NED (m); with SensorConfig::sigma_gps_velocity > 0 also the velocity, with the 1-sigma
+// accuracy the receiver reports for it (as a real one does; velocity_sigma 0: no velocity).
+struct GpsSample {
   double t_valid = 0, t_arrival = 0;
   Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();  // NED (m/s)
+  double velocity_sigma = 0;     // m/s per axis
 };
 
 using SensorSample = std::variant<ImuSample, InclinometerSample, CompassSample, GpsSample>;
@@ -65,6 +69,10 @@ struct SensorConfig {
   double sigma_q = 0.05;       // accelerometer white noise, m/s/sqrt(s) (velocity random walk)
   double sigma_attitude = 0.01;  // compass and inclinometers, rad per sample
   double sigma_gps = 0.07;     // m per axis per fix
+  // GPS velocity, m/s per axis per fix; 0 (the paper's case, the default): the fixes carry none. A
+  // receiver's Doppler velocity, white like its position; drawn from a stream of its own, so that
+  // turning it on leaves every other sample of a seed as it was.
+  double sigma_gps_velocity = 0.0;
   InclinometerMode inclinometer_mode = InclinometerMode::kAttitude;
 };
 
@@ -92,7 +100,7 @@ class SensorSuite {
   ImuSample imu(const SensorTruth& truth);
 
   SensorConfig c_;
-  Rng gyro_rng_, accel_rng_, incl_rng_, compass_rng_, gps_rng_;
+  Rng gyro_rng_, accel_rng_, incl_rng_, compass_rng_, gps_rng_, gps_velocity_rng_;
   Vec3 bias_;
   double start_ = 0;
   bool started_ = false;
