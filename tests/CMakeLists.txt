@@ -14,9 +14,8 @@ else()
   set(pch_default OFF)
 endif()
 option(HELIEST_TEST_PCH "Precompile GoogleTest and Eigen headers for the test executables" ${pch_default})
-# The test files' own code at the project's optimisation level. (-O2 for them was tried: about 35
-# CPU-s less, but GCC 12 then reports a false -Warray-bounds inside Eigen's SSE loads of a 1x1
-# matrix in test_properties_attitude.cpp, and -O3 is what users build the header-only code with.)
+# The test files' own code at the project's optimisation level (-O2 in tools/setup's Release;
+# test_properties_attitude.cpp avoids the one construct GCC 12 then reports falsely, -Warray-bounds).
 set(HELIEST_TEST_OPT "")
 # (-O0 for the test files in the sanitizer build was tried: clang compiles one in half the time,
 # 61 against 129 CPU-s, but the flight truths and simulations the tests integrate are their own
@@ -31,6 +30,10 @@ if(HELIEST_TEST_PCH)
   target_precompile_headers(heliest_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
                             <Eigen/Cholesky> <Eigen/LU>)
 endif()
+
+# The few long tests carry a COST (seconds, roughly, on 2 cores): ctest -j starts tests in
+# decreasing cost, and on a fresh build it has no timings of its own, so without one a long test
+# may start last and run alone at the end (docs/testing.md, "CI time").
 
 # heliest_add_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS ...] [RELEASE_ONLY])
 # One gtest executable, its tests discovered into ctest.

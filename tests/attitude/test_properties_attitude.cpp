@@ -95,7 +95,9 @@ void check_update(Kind kind, const Eigen::Vector3d& rotation_vector, Rng& rng, c
     case Kind::compass: {
       m = 1;
       H = numerical_jacobian(R_hat, 2, 1);
-      z = Eigen::Matrix<double, 1, 1>(rng.normal() * 0.01);
+      // (a dynamic vector, not a fixed 1x1 one assigned to z: GCC 12 at -O2 misreads Eigen's packet
+      // copy of that temporary as an out-of-bounds read, -Warray-bounds)
+      z = Eigen::VectorXd::Constant(1, rng.normal() * 0.01);
       ASSERT_EQ(f.update_compass(S(wrap(e(2) + z(0))), S(sigma)).status, Status::ok) << where;
       break;
     }

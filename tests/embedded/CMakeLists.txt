@@ -6,4 +6,5 @@ add_test(NAME embedded_cortex_m4f_size
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross_build.sh
     ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include ${_heliest_eigen_include}
     ${CMAKE_CURRENT_BINARY_DIR}/cortex-m4f)
-set_tests_properties(embedded_cortex_m4f_size PROPERTIES LABELS embedded SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(embedded_cortex_m4f_size PROPERTIES LABELS embedded SKIP_RETURN_CODE 77 TIMEOUT 300
+  COST 60)

@@ -23,9 +23,16 @@ endif()
 
 if(TARGET heliest-soak)
   # Half an hour in 10-minute windows, with a lossy bus: counters consistent, errors bounded,
-  # memory flat (the 24-hour run: tools/soak/README.md).
+  # memory flat (the 24-hour run: tools/soak/README.md). Under the sanitizers, where the simulated
+  # flight runs some twenty times slower, twelve minutes in 4-minute windows: the same checks over
+  # as many windows.
+  if(HELIEST_SANITIZE)
+    set(_soak_span --hours 0.2 --window 240)
+  else()
+    set(_soak_span --hours 0.5 --window 600)
+  endif()
   add_test(NAME hostile_soak_short
-    COMMAND heliest-soak --hours 0.5 --window 600 --seed 5 --drop-rate 0.001 --corrupt-rate 0.001
+    COMMAND heliest-soak ${_soak_span} --seed 5 --drop-rate 0.001 --corrupt-rate 0.001
             --json ${CMAKE_CURRENT_BINARY_DIR}/soak-short.json)
-  set_tests_properties(hostile_soak_short PROPERTIES LABELS soak TIMEOUT 600)
+  set_tests_properties(hostile_soak_short PROPERTIES LABELS soak TIMEOUT 600 COST 40)
 endif()

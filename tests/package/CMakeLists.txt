@@ -6,4 +6,4 @@ add_test(NAME package_consumers
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-work
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumers.cmake)
-set_tests_properties(package_consumers PROPERTIES LABELS package TIMEOUT 600)
+set_tests_properties(package_consumers PROPERTIES LABELS package TIMEOUT 600 COST 20)

@@ -5,7 +5,7 @@ if(TARGET heliest-sim AND TARGET heliest-results)
   add_test(NAME results_reduced_report
     COMMAND ${PROJECT_SOURCE_DIR}/tools/make-report --quick --no-build --build ${PROJECT_BINARY_DIR}
             --out ${CMAKE_CURRENT_BINARY_DIR}/report-quick)
-  set_tests_properties(results_reduced_report PROPERTIES LABELS "sim;results" TIMEOUT 300)
+  set_tests_properties(results_reduced_report PROPERTIES LABELS "sim;results" TIMEOUT 300 COST 10)
 endif()
 # The generators of docs/results.md and docs/performance.md refuse a work tree with uncommitted
 # changes unless --allow-dirty (tools/results/provenance.py), on throw-away git repositories; the
