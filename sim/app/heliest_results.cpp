@@ -43,8 +43,8 @@ void print_tables(const MonteCarloConfig& c, const MonteCarloResult& r) {
               r.wall);
   const ScenarioConfig& s = c.scenario;
   if (s.guidance.enabled) {
-    const char* route = s.guidance.route == Route::kTurn ? "turn" : s.guidance.route == Route::kDash ? "dash" : "legs";
-    std::printf("scenario: %.1f s, guidance %s (bank %.0f deg, %.1f m/s, hover %.0f s)", s.duration, route,
+    std::printf("scenario: %.1f s, guidance %s (bank %.0f deg, %.1f m/s, hover %.0f s)", s.duration,
+                to_string(s.guidance.route),
                 s.guidance.bank / heliest::deg, s.guidance.cruise_speed, s.guidance.hover_leg);
   } else {
     std::printf("scenario: %.1f s, step to theta %.0f, phi %.0f deg at %.1f s", s.duration,

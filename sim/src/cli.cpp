@@ -158,11 +158,10 @@ const Spec kSpecs[] = {
      "at --bank; dash, speed up, cruise for --cruise-leg and stop at --stop-deceleration",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
        auto& g = o.scenario.guidance;
-       if (v == "legs") g.enabled = true, g.route = Route::kLegs;
-       else if (v == "turn") g.enabled = true, g.route = Route::kTurn;
-       else if (v == "dash") g.enabled = true, g.route = Route::kDash;
-       else if (v == "off") g.enabled = false;
-       else return fail(e, k, v, "one of legs, turn, dash, off");
+       for (const Route r : {Route::kLegs, Route::kTurn, Route::kDash})
+         if (v == to_string(r)) return g.enabled = true, g.route = r, true;
+       if (v != "off") return fail(e, k, v, "one of legs, turn, dash, off");
+       g.enabled = false;
        return true;
      }},
     {"bank", "DEG", kLong, "the turn's bank (default 30)", HELIEST_NUMBER(scenario.guidance.bank, heliest::deg)},

@@ -93,6 +93,8 @@ RoutePoint manoeuvre_at(const GuidanceConfig& g, double t) {
 
 }  // namespace
 
+const char* to_string(Route r) { return r == Route::kTurn ? "turn" : r == Route::kDash ? "dash" : "legs"; }
+
 std::string validate(const GuidanceConfig& g) {
   std::ostringstream e;
   if (!g.enabled) return {};

@@ -93,8 +93,8 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   // The coupled mode's filter: all 15 states, attitude alone, velocity and position.
   ChiSquareSum nees15{"nees.coupled15", 15}, nees_ca{"nees.coupled_attitude3", 3}, nees_cn{"nees.coupled_nav6", 6};
   ChiSquareSum nis_incl{"nis.inclinometer", 2}, nis_compass{"nis.compass", 1};
-  // A fix of the coupled mode with velocity is one 6-row update.
-  ChiSquareSum nis_gps{"nis.gps", coupled && sc.sensors.sigma_gps_velocity > 0 ? 6 : 3};
+  // A fix with velocity is one 6-row update, in either mode.
+  ChiSquareSum nis_gps{"nis.gps", sc.sensors.sigma_gps_velocity > 0 ? 6 : 3};
   std::uint32_t seen[3] = {0, 0, 0};
   const double track_from = sc.guidance.enabled ? c.settle : sc.step_start;
   const Vec3 zero = Vec3::Zero();
@@ -301,11 +301,7 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
   }
   j += "    \"alignment\": " + quoted(to_string(s.alignment)) + ",\n";
   j += "    \"filter\": " + quoted(heliest::to_string(s.estimator ? s.estimator->filter : s.filter)) + ",\n";
-  const char* route = !s.guidance.enabled                    ? "off"
-                      : s.guidance.route == Route::kTurn ? "turn"
-                      : s.guidance.route == Route::kDash ? "dash"
-                                                         : "legs";
-  j += std::string("    \"route\": ") + quoted(route) + ",\n";
+  j += std::string("    \"route\": ") + quoted(s.guidance.enabled ? to_string(s.guidance.route) : "off") + ",\n";
   j += std::string("    \"inclinometers\": ") +
        quoted(n.inclinometer_mode == InclinometerMode::kPendulous ? "pendulous" : "attitude") + "\n  },\n";
   j += "  \"seeds\": [";

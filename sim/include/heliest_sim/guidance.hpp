@@ -22,6 +22,8 @@ namespace heliest_sim {
 // The manoeuvres with sustained acceleration in which a tilt sensor reads the vehicle's
 // acceleration beside gravity (issue 14): the turn's 30 deg of bank, the dash's start and stop.
 enum class Route { kLegs, kTurn, kDash };
+// "legs", "turn", "dash": heliest-sim's --guidance names.
+const char* to_string(Route r);
 
 struct GuidanceConfig {
   bool enabled = false;
