@@ -2,7 +2,8 @@
 // with raw sensors. Oracles: the angles recovered from the raw vectors by hand (tilt from the
 // accelerometer, tilt-compensated heading) equal the angle messages of the default capture within
 // the codec's resolution; the field has the stated strength and dip; each fix has the simulated
-// receiver's sigma as its accuracy; heliest-run reads the raw capture and counts every raw input.
+// receiver's sigma as its accuracy; heliest-run reads the raw capture and counts every raw input;
+// the GPS velocity travels with its fix.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -164,6 +165,52 @@ TEST(SimRawCapture, RawVectorsGiveBackTheAnglesOfTheSameRun) {
   EXPECT_NE(err.find(want), std::string::npos) << err;
   EXPECT_NE(err.find("GPS fixes with accuracy " + std::to_string(gps.size()) + ","), std::string::npos) << err;
   std::system(("rm -f " + kDir + "*").c_str());
+}
+
+// GPS velocity (heliest-sim --sigma-gps-velocity): each fix of the capture has its 4006 with the same
+// time tag, carrying the velocity and sigma of the simulator's own sample (its samples CSV, written
+// in decimal: an independent path) within the wire's resolution (F@10: 2^-21 m/s); heliest-run pairs
+// every one with its fix. Without the option the capture has no 4006.
+TEST(SimRawCapture, GpsVelocityTravelsWithItsFix) {
+  const std::string cap = kDir + "vel.log", samples = kDir + "vel_samples.csv", plain = kDir + "plain.log";
+  ASSERT_EQ(run(kSim + " --duration 6 --seed 11 --sigma-gps-velocity 0.05 --out /dev/null --samples " + samples +
+                " --capture " + cap),
+            0);
+  ASSERT_EQ(run(kSim + " --duration 6 --seed 11 --out /dev/null --capture " + plain), 0);
+  EXPECT_TRUE(by_time<can::GpsVelocity>(read_capture(plain)).empty());
+  const auto sv = read_capture(cap);
+  const auto fixes = by_time<can::GpsFix>(sv);
+  const auto vel = by_time<can::GpsVelocity>(sv);
+  ASSERT_GE(fixes.size(), 5U);
+  ASSERT_EQ(vel.size(), fixes.size());
+  // The samples CSV's gps rows: t_valid (column 1), velocity and its sigma (columns 16-19).
+  std::ifstream in(samples);
+  std::string line;
+  std::size_t matched = 0;
+  const double lsb = std::ldexp(1.0, -21);
+  while (std::getline(in, line)) {
+    if (line.rfind("gps,", 0) != 0) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_EQ(f.size(), 20U) << line;
+    const TimeUs t = std::llround(std::stod(f[1]) * 1e6);
+    ASSERT_TRUE(vel.count(t)) << t;
+    ASSERT_TRUE(fixes.count(t)) << t;
+    const can::GpsVelocity& v = vel.at(t);
+    EXPECT_NEAR(v.velocity_north, std::stod(f[16]), lsb + 1e-7) << t;
+    EXPECT_NEAR(v.velocity_east, std::stod(f[17]), lsb + 1e-7) << t;
+    EXPECT_NEAR(v.velocity_down, std::stod(f[18]), lsb + 1e-7) << t;
+    EXPECT_NEAR(v.accuracy, 0.05, lsb) << t;
+    EXPECT_EQ(std::stod(f[19]), 0.05);
+    ++matched;
+  }
+  EXPECT_EQ(matched, fixes.size());
+  std::string err;
+  EXPECT_EQ(run(kRun + " --log " + cap + " --out /dev/null", &err), 0) << err;
+  EXPECT_NE(err.find("with velocity " + std::to_string(fixes.size()) + ","), std::string::npos) << err;
+  EXPECT_NE(err.find("accuracy/velocity without their fix 0"), std::string::npos) << err;
+  std::system(("rm -f " + kDir + "vel* " + plain).c_str());
 }
 
 // The paper's scenario (a 200 s hover from trim, then the step of section 5) with the raw vector
