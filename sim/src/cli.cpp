@@ -46,6 +46,14 @@ bool integer(const std::string& key, const std::string& value, std::uint64_t& ta
   return parse_u64(value, target) || fail(err, key, value, "a non-negative integer");
 }
 
+// A flag's value (a flag on the command line is "true"; a scenario file may say any of these).
+bool flag(const std::string& key, const std::string& value, bool& target, std::string& err) {
+  if (value == "true" || value == "1" || value == "yes") target = true;
+  else if (value == "false" || value == "0" || value == "no") target = false;
+  else return fail(err, key, value, "true/false");
+  return true;
+}
+
 bool text(const std::string& key, const std::string& value, std::string& target, std::string& err) {
   if (value.empty()) {
     err = "--" + key + " needs a value";
@@ -99,10 +107,7 @@ const Spec kSpecs[] = {
     {"tilt-aid", nullptr, kEstimator,
      "the coupled mode fuses the tilt sensor too ([coupled] tilt_aid) when the settings are matched to the sensors",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
-       if (v == "true" || v == "1" || v == "yes") o.scenario.tilt_aid = true;
-       else if (v == "false" || v == "0" || v == "no") o.scenario.tilt_aid = false;
-       else return fail(e, k, v, "true/false");
-       return true;
+       return flag(k, v, o.scenario.tilt_aid, e);
      }},
     {"align", "HOW", kRun,
      "estimator start: sensors (aligns from the first samples, default) or truth (filters and dead reckoning "
@@ -146,10 +151,9 @@ const Spec kSpecs[] = {
      HELIEST_NUMBER(scenario.sensors.sigma_gps_velocity, 1.0)},
     {"pendulous", nullptr, kSensors, "inclinometers sense the direction of specific force",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
-       InclinometerMode& m = o.scenario.sensors.inclinometer_mode;
-       if (v == "true" || v == "1" || v == "yes") m = InclinometerMode::kPendulous;
-       else if (v == "false" || v == "0" || v == "no") m = InclinometerMode::kAttitude;
-       else return fail(e, k, v, "true/false");
+       bool pendulous = false;
+       if (!flag(k, v, pendulous, e)) return false;
+       o.scenario.sensors.inclinometer_mode = pendulous ? InclinometerMode::kPendulous : InclinometerMode::kAttitude;
        return true;
      }},
     {"guidance", "legs|turn|dash|off", kLong,
@@ -208,12 +212,8 @@ const Spec kSpecs[] = {
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) { return text(k, v, o.config, e); },
      true},
     {"print-config", nullptr, kEstimator, "print the estimator's effective settings as TOML and exit",
-     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
-       if (v == "true" || v == "1" || v == "yes") o.print_config = true;
-       else if (v == "false" || v == "0" || v == "no") o.print_config = false;
-       else return fail(e, k, v, "true/false");
-       return true;
-     }, true},
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) { return flag(k, v, o.print_config, e); },
+     true},
     {"out", "FILE", kOutput, "time series CSV (default '-': standard output)",
      [](const std::string&, const std::string& v, CliOptions& o, std::string&) {
        o.out = v;
@@ -242,12 +242,8 @@ const Spec kSpecs[] = {
     {"capture-raw", nullptr, kOutput,
      "the capture carries raw sensors: accelerometer (4003) and magnetometer (4004) vectors instead of the "
      "inclinometers and compass, and each fix's accuracy (4005)",
-     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
-       if (v == "true" || v == "1" || v == "yes") o.capture_raw = true;
-       else if (v == "false" || v == "0" || v == "no") o.capture_raw = false;
-       else return fail(e, k, v, "true/false");
-       return true;
-     }, true},
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) { return flag(k, v, o.capture_raw, e); },
+     true},
     {"interface", "NAME", kOutput, "interface name in the capture (default can0)",
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
        return text(k, v, o.capture_interface, e);
