@@ -109,6 +109,14 @@ def findings(r):
     return out
 
 
+def judged_against(r):
+    """(result key, name) of what a log's run is judged against: ground truth in a SITL log that has
+    it, else the autopilot's own estimate."""
+    if "vs_groundtruth" in r:
+        return "vs_groundtruth", "ground truth"
+    return "vs_reference", r["reference_source"]
+
+
 def field_cell(f):
     if not f:
         return "-"
@@ -237,8 +245,7 @@ def write_report(path, results, commit, preset):
     for r in results:
         if r["log"] not in CALM_AND_SITL or "error" in r:
             continue
-        key, against = ("vs_groundtruth", "ground truth") if "vs_groundtruth" in r else ("vs_reference",
-                                                                                         r["reference_source"])
+        key, against = judged_against(r)
         a = r[key]
         c = r.get("counts", {})
         resets = sum(c.get(k) or 0 for k in ("attitude_resets", "translation_resets", "reinitialisations"))
@@ -264,8 +271,7 @@ def write_report(path, results, commit, preset):
         if "error" in r:
             continue
         cp = r.get("coupled") or {"error": "not run"}
-        key, against = ("vs_groundtruth", "ground truth") if "vs_groundtruth" in r else ("vs_reference",
-                                                                                         r["reference_source"])
+        key, against = judged_against(r)
         if "error" in cp:
             w(f"| `{r['log']}` | {against} | {cell(r[key])} | {cp['error']} | | | | |")
             continue
@@ -311,22 +317,22 @@ def write_report(path, results, commit, preset):
         if "figure" in r:
             w(f"![{r['log']}]({r['figure']})")
             w("")
+        def summary(stderr):
+            w("```")
+            for line in stderr.strip().splitlines():
+                w(line.replace(r["work_dir"] + os.sep, ""))  # the scratch folder is no part of the result
+            w("```")
+
         w("heliest-run's own summary:")
         w("")
-        w("```")
-        for line in r["run_stderr"].strip().splitlines():
-            w(line.replace(r["work_dir"] + os.sep, ""))  # the scratch folder is no part of the result
-        w("```")
+        summary(r["run_stderr"])
         cp = r.get("coupled") or {}
         if cp.get("run_stderr"):
             w("")
             w(f"The coupled mode's (lever arm {', '.join(f'{x:.3f}' for x in cp['lever_arm'])} m: "
               f"{cp['lever_arm_from']}):")
             w("")
-            w("```")
-            for line in cp["run_stderr"].strip().splitlines():
-                w(line.replace(r["work_dir"] + os.sep, ""))
-            w("```")
+            summary(cp["run_stderr"])
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
 

@@ -241,10 +241,14 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
                [f"{os.path.basename(preset)} with the magnetic declination of this log ({decl_from}) and the tilt "
                 "from the IMU's specific force"])
     res["settings"] = settings
-    cmd = [heliest_run, "--csv", stem + ".csv", "--config", settings, "--out", stem + ".estimate.csv"]
     origin = meta["origin"]
-    if origin:
-        cmd += ["--origin", ",".join(repr(float(x)) for x in origin)]
+
+    def command(settings_path, out_csv):
+        """heliest-run on this log's sensor CSV with these settings (the NED origin PX4's, if any)."""
+        c = [heliest_run, "--csv", stem + ".csv", "--config", settings_path, "--out", out_csv]
+        return c + (["--origin", ",".join(repr(float(x)) for x in origin)] if origin else [])
+
+    cmd = command(settings, stem + ".estimate.csv")
     run = subprocess.run(cmd, capture_output=True, text=True)
     res["run_stderr"] = run.stderr
     res["command"] = cmd
@@ -269,16 +273,17 @@ def run_log(log_path, work, heliest_run, preset, python=sys.executable, tools_di
         # The navigation frame where PX4's local frame has its origin, else (heliest-run's own
         # origin then) at the first fix.
         frame = origin or (float(gps["lat_deg"][0]), float(gps["lon_deg"][0]), float(gps["alt_m"][0]))
-        res["coupled"] = run_coupled(stem, preset, overrides, cmd, frame, log_path, ref, truth)
+        res["coupled"] = run_coupled(stem, preset, overrides, command, frame, log_path, ref, truth)
     else:
         res["coupled"] = {"error": "not run: no GPS fix in the log (the coupled mode navigates from the first)"}
     return res
 
 
-def run_coupled(stem, preset, overrides, cmd, origin, log_path, ref, truth):
+def run_coupled(stem, preset, overrides, command, origin, log_path, ref, truth):
     """The same log through the coupled mode ([estimator] filter = "coupled"): the same settings, with
     the navigation frame's latitude and height those of origin (lat deg, lon deg, alt m: gravity and
-    the Earth's rate there) and the GPS antenna's lever arm from the log's parameters."""
+    the Earth's rate there) and the GPS antenna's lever arm from the log's parameters. command(settings,
+    out_csv) is run_log's heliest-run command line."""
     arm, arm_from = gps_lever_arm(log_path)
     co = {**overrides, "estimator": {**overrides["estimator"], "filter": "coupled"},
           # (the origin's altitude as the height: PX4's is above mean sea level, tens of metres off the
@@ -288,8 +293,7 @@ def run_coupled(stem, preset, overrides, cmd, origin, log_path, ref, truth):
     write_toml(settings, settings_for(preset, co),
                [f"as {os.path.basename(stem)}.settings.toml, in the coupled mode; lever arm: {arm_from}"])
     out_csv = stem + ".coupled.estimate.csv"
-    ccmd = [c if c != stem + ".settings.toml" else settings for c in cmd]
-    ccmd[ccmd.index("--out") + 1] = out_csv
+    ccmd = command(settings, out_csv)
     run = subprocess.run(ccmd, capture_output=True, text=True)
     res = {"run_stderr": run.stderr, "command": ccmd, "lever_arm": arm, "lever_arm_from": arm_from}
     if run.returncode != 0:
