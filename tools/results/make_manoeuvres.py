@@ -158,7 +158,7 @@ def report(result_dir, report_md, commit):
            "simulator, filters in the loop (feedback `estimator`), "
            f"{len(seeds)} seeds each ({seeds[0]}..{seeds[-1]}), the same seeds for every case. `decoupled`: the "
            "paper's attitude filter (gyros aided by inclinometers and compass) and translational filter (GPS "
-           "position). `coupled`: one 15-state GPS-aided inertial filter (docs/ins.md) aided by GPS and the "
+           "position, and velocity where the fixes have it). `coupled`: one 15-state GPS-aided inertial filter (docs/ins.md) aided by GPS and the "
            "compass, the inclinometers unused (`tilt_aid` off, the default). Two tilt sensors: the paper's "
            "model, which reads the true roll and pitch whatever the motion, and a pendulous one, which reads "
            "the direction of the specific force as a real inclinometer (or roll and pitch taken from an "
