@@ -34,7 +34,8 @@ void Step(benchmark::State& state) {
   auto f = ready_filter<S>();
   int i = 0;
   for (auto _ : state) {
-    f.propagate(dtheta<S>(++i), dvel<S>(i), S(0.01));
+    ++i;
+    f.propagate(dtheta<S>(i), dvel<S>(i), S(0.01));
     benchmark::DoNotOptimize(f.covariance().data());
   }
 }
@@ -85,7 +86,8 @@ void StepAndGps(benchmark::State& state) {
   auto f = ready_filter<S>();
   int i = 0;
   for (auto _ : state) {
-    f.propagate(dtheta<S>(++i), dvel<S>(i), S(0.01));
+    ++i;
+    f.propagate(dtheta<S>(i), dvel<S>(i), S(0.01));
     auto r = f.update_gps_position(heliest::Vector3<S>(S(0.5), S(0), S(-0.8)));
     auto v = f.update_gps_velocity(heliest::Vector3<S>::Zero());
     benchmark::DoNotOptimize(r);
