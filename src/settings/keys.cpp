@@ -210,6 +210,10 @@ std::vector<Key> make_keys() {
        ">= 0, finite; 0: WGS-84 normal gravity", "> 0: a flat Earth with this gravity straight down (a simulator's world)"},
       {"coupled", "tilt_aid", Part::estimator, BOOL(estimator.coupled.tilt_aid), "", "true or false",
        "fuse the tilt sensor (inclinometers or accelerometer windows) as an aid; off: counted unused"},
+      {"coupled", "align_in_flight", Part::estimator, BOOL(estimator.coupled.align_in_flight), "", "true or false",
+       "with GPS velocity, the start waits for a second fix and takes its tilt from the velocity change when the tilt sensor's disagrees (a manoeuvre)"},
+      {"coupled", "alignment_span_us", Part::estimator, TIME(estimator.coupled.alignment_span_us), "us", "> 0",
+       "the least time between the two fixes of the alignment in flight (at most three times it)"},
   };
   // ---- [health.*]: SensorHealthConfig per aiding sensor (checked by validate(EstimatorConfig))
   struct Health {

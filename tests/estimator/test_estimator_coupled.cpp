@@ -265,6 +265,81 @@ TEST(EstimatorCoupled, TheFloatBuildNavigatesTheSameFlight) {
   EXPECT_EQ(est.estimate().mode, EstimatorMode::navigating);
 }
 
+// Started in flight (no initialise(): aligned from the sensors) by a pendulous tilt sensor, which
+// reads the roll and pitch of the specific force, so in the turn of flight.hpp (2 m/s^2) the
+// alignment and the attitude filter are off by about 11 deg; the compass reads the true yaw. GPS fixes
+// with velocity at 1 Hz, 0.25 s late. The coupled filter's attitude error 12 s in, its 3-axis sigma,
+// and how many starts took the tilt from GPS velocity (eqs. I22-I23).
+struct InFlightStart {
+  double error = 0, sigma = 0;  // rad
+  std::uint32_t in_flight = 0;
+  bool started = false;
+};
+InFlightStart start_in_flight(const EstimatorConfig<double>& cfg, const Flight& shape, int seed) {
+  SensorFeed feed(300 + seed, Vector3d::Zero());
+  feed.tr = shape;
+  Estimator<double> est(cfg);
+  std::deque<std::pair<int, GpsSample<double>>> pending;
+  const int n = 1200;
+  for (int k = 1; k <= n; ++k) {
+    const double t = k * feed.dt;
+    est.push(feed.imu<double>(k));
+    if (k % 10 == 0) {
+      const Vector3d f = feed.tr.specific_force(t);  // what a pendulous sensor levels to
+      const double roll = std::atan2(-f.y(), -f.z()), pitch = std::atan2(f.x(), std::hypot(f.y(), f.z()));
+      est.push(InclinometerSample<double>{SensorFeed::us(t), roll + feed.sigma_att * feed.rng.normal(),
+                                          pitch + feed.sigma_att * feed.rng.normal()});
+      est.push(feed.compass<double>(t));
+    }
+    if (k % 100 == 0) {
+      GpsSample<double> g = feed.gps<double>(t);
+      g.velocity = feed.tr.velocity(t) + 0.05 * feed.rng.normal3();
+      g.velocity_sigma = 0.05;
+      pending.push_back({k + 25, g});
+    }
+    while (!pending.empty() && pending.front().first <= k) est.push(pending.front().second), pending.pop_front();
+    est.step(SensorFeed::us(t));
+  }
+  InFlightStart r;
+  r.started = est.coupled_filter().initialised();
+  r.in_flight = est.estimate().in_flight_alignments;
+  if (!r.started) return r;
+  r.error = feed.tr.attitude(n * feed.dt).angle_to(est.coupled_filter().state().q);
+  r.sigma = std::sqrt(est.coupled_filter().covariance().block<3, 3>(0, 0).trace());
+  return r;
+}
+
+TEST(EstimatorCoupled, AStartInATurnTakesItsTiltFromGpsVelocity) {
+  const Flight turn;  // 20 m/s, 0.1 rad/s: 2 m/s^2
+  for (int seed = 0; seed < 3; ++seed) {
+    const InFlightStart on = start_in_flight(coupled(0.05), turn, seed);
+    EstimatorConfig<double> cfg = coupled(0.05);
+    cfg.coupled.align_in_flight = false;
+    const InFlightStart off = start_in_flight(cfg, turn, seed);
+    std::printf("  seed %d: aligned in flight %.3f deg (3-axis sigma %.3f deg); from the tilt sensor %.2f deg\n", seed,
+                on.error / deg, on.sigma / deg, off.error / deg);
+    ASSERT_TRUE(on.started && off.started);
+    EXPECT_EQ(on.in_flight, 1u);
+    EXPECT_EQ(off.in_flight, 0u);
+    EXPECT_LT(on.error, 4 * on.sigma);
+    EXPECT_LT(on.error, 1.0 * deg);
+    EXPECT_GT(off.error, 5 * deg);  // what the alignment in flight is for
+  }
+}
+
+// In a hover the tilt sensor reads gravity: the two tilts agree, and the attitude filter (the more
+// precise) starts the coupled filter, as without velocity.
+TEST(EstimatorCoupled, AStartInAHoverKeepsTheTiltSensorsTilt) {
+  Flight hover;
+  hover.V = 0, hover.Om = 0, hover.climb = 0, hover.roll_amp = 0, hover.pitch_amp = 0, hover.roll0 = 0.05;
+  for (int seed = 0; seed < 3; ++seed) {
+    const InFlightStart r = start_in_flight(coupled(0.05), hover, seed);
+    ASSERT_TRUE(r.started);
+    EXPECT_EQ(r.in_flight, 0u);
+    EXPECT_LT(r.error, 4 * r.sigma);
+  }
+}
+
 TEST(EstimatorCoupled, RefusedWhereItIsNotValid) {
   EstimatorConfig<double> c = coupled();
   c.coupled.sigma_accel_bias = -1;
@@ -274,6 +349,9 @@ TEST(EstimatorCoupled, RefusedWhereItIsNotValid) {
   EXPECT_EQ(Estimator<double>(c).config_status(), Status::bad_noise);
   c = coupled();
   c.filter = FilterMode(7);
+  EXPECT_EQ(Estimator<double>(c).config_status(), Status::bad_noise);
+  c = coupled();
+  c.coupled.alignment_span_us = 0;
   EXPECT_EQ(Estimator<double>(c).config_status(), Status::bad_noise);
 }
 

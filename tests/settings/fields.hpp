@@ -110,6 +110,8 @@ inline const std::vector<Field>& fields() {
       F("coupled", "earth_rotation", boolean, estimator.coupled.nav.earth_rotation),
       F("coupled", "flat_gravity", real, estimator.coupled.nav.flat_gravity),
       F("coupled", "tilt_aid", boolean, estimator.coupled.tilt_aid),
+      F("coupled", "align_in_flight", boolean, estimator.coupled.align_in_flight),
+      F("coupled", "alignment_span_us", time_us, estimator.coupled.alignment_span_us),
       F("health.inclinometer", "fail_after_gated", u16, estimator.inclinometer_health.fail_after_gated),
       F("health.inclinometer", "recover_after", u16, estimator.inclinometer_health.recover_after),
       F("health.inclinometer", "stuck_after", u16, estimator.inclinometer_health.stuck_after),

@@ -107,6 +107,7 @@ struct Estimate {
   std::uint32_t covariance_repairs = 0;  ///< integrity repairs of either filter (see integrity.hpp)
   std::uint32_t attitude_resets = 0;     ///< attitude covariance re-opened (sensors failing together, NIS too high)
   std::uint32_t attitude_realignments = 0;  ///< attitude re-aligned from the references (tilt, or heading alone)
+  std::uint32_t in_flight_alignments = 0;  ///< coupled starts with the tilt from GPS velocity (the tilt sensors' disagreed)
   std::uint32_t translation_resets = 0;  ///< translational covariance re-opened (GPS failing with an attitude sensor)
 
   // Kalman filters.

@@ -43,6 +43,7 @@
 #include "heliest/translation/translation_filter.hpp"
 #ifndef HELIEST_NO_COUPLED  // a flash-limited build's switch (estimator_config.hpp)
 #include "heliest/estimator/coupled_aiding.hpp"
+#include "heliest/ins/ins_flight_alignment.hpp"
 #endif
 
 namespace heliest {
@@ -226,6 +227,13 @@ class Estimator {
   /// The coupled mode's first fix: the coupled filter from the attitude filter and the fix, with the
   /// velocity u0 and the position and velocity variances d start_translation() worked out.
   Status start_coupled(const GpsSample<Scalar>& s, const Vec3& u0, const Vector6<Scalar>& d);
+  /// The coupled mode's alignment in flight (ins_flight_alignment.hpp) at a fix with velocity while
+  /// waiting for the start, d as start_coupled's: true when it took the fix (a window opened or still
+  /// open, or the coupled filter started with the tilt of eq. I22); false when the fix is to start the
+  /// coupled filter from the attitude filter (no velocity, the setting off, or the two tilts agree).
+  bool align_in_flight(const GpsSample<Scalar>& s, const Vector6<Scalar>& d);
+  /// The start's common end: dead reckoning's position from the fix, navigating, the fix counted.
+  void now_navigating(const GpsSample<Scalar>& s);
   /// The vehicle's acceleration, fix to fix, from the aided velocity u_fix (variance var_u per axis)
   /// at t: what a tilt sensor reads beside gravity.
   void observe_gps_velocity(TimeUs t, const Vec3& u_fix, Scalar var_u);
@@ -261,6 +269,10 @@ class Estimator {
 #ifndef HELIEST_NO_COUPLED
   CoupledAiding<Scalar> ins_;
   Vec3 coupled_velocity_before_ = Vec3::Zero();  // the coupled filter's velocity before the step (its acceleration)
+  ins::GyroFrameIntegral<Scalar> gyro_frame_;     // eq. I22's, from the attitude filter's start to the coupled one's
+  ins::VelocityFix<Scalar> first_fix_;            // the open window of the alignment in flight, and its time
+  TimeUs first_fix_us_ = 0;
+  bool have_first_fix_ = false;
 #endif
   DeadReckoning<Scalar> dr_;
   InputQueues<Scalar, ImuCapacity, AidingCapacity> inputs_;

@@ -56,6 +56,14 @@ struct CoupledSettings {
   /// Fuse the tilt sensor (inclinometers, or the accelerometer's windows) as an aid: off, since GPS
   /// makes the tilt observable and the specific force is not gravity in a manoeuvre.
   bool tilt_aid = false;
+  /// Alignment in flight (docs/ins.md, eqs. I22-I23): with GPS velocity, the coupled filter starts at
+  /// the first fix at least alignment_span_us after an earlier one (a window, from the attitude
+  /// filter's start, of at most three spans), its tilt from the velocity change against the
+  /// accelerometers' integral in the gyros' frame, when the attitude filter's tilt disagrees with it
+  /// (the tilt sensors read the vehicle's acceleration too); otherwise from the attitude filter, as
+  /// without velocity (the first fix starts it). Off: the first fix starts it from the attitude filter.
+  bool align_in_flight = true;
+  TimeUs alignment_span_us = 1000000;
 };
 
 template <typename Scalar>
@@ -228,7 +236,7 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
                   pos(c.coupled.initial_sigma_accel_bias) && is_finite(c.coupled.lever_arm) &&
                   c.coupled.nav.latitude >= Scalar(-pi / 2) && c.coupled.nav.latitude <= Scalar(pi / 2) &&
                   is_finite(c.coupled.nav.height) && c.coupled.nav.flat_gravity >= Scalar(0) &&
-                  c.coupled.nav.flat_gravity < std::numeric_limits<Scalar>::infinity()
+                  c.coupled.nav.flat_gravity < std::numeric_limits<Scalar>::infinity() && c.coupled.alignment_span_us > 0
 #else
                   && c.filter == FilterMode::decoupled
 #endif

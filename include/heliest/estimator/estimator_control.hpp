@@ -112,6 +112,15 @@ Status Estimator<Scalar, I, A, H>::propagate(const Vec3& dtheta, const Vec3& dve
   if (coupled_navigating()) return propagate_coupled(dtheta, dvel, rates, dt);
   const Status st = rates ? attitude_.propagate(dtheta, dt) : attitude_.propagate_increment(dtheta, dt);
   if (st != Status::ok) return st;
+#ifndef HELIEST_NO_COUPLED
+  // The alignment in flight's gyro frame turns with the attitude filter's bias-corrected increments
+  // less the Earth's rate (it stays fixed in the navigation frame: eq. I22's C_nG is constant).
+  if (config_.filter == FilterMode::coupled && config_.coupled.align_in_flight) {
+    const Vec3 earth = attitude_.quaternion().rotation_matrix() * ins_.config().nav.earth_rate();
+    gyro_frame_.propagate(Vec3((rates ? Vec3(dtheta * dt) : dtheta) - (attitude_.bias() + earth) * dt),
+                          rates ? Vec3(dvel * dt) : dvel, dt);
+  }
+#endif
   const Matrix3<Scalar> C = attitude_.quaternion().body_to_nav();
   if (translation_.initialised() &&
       (rates ? translation_.propagate(dvel, C, dt) : translation_.propagate_increment(dvel, C, dt)) != Status::ok)
@@ -129,6 +138,9 @@ void Estimator<Scalar, I, A, H>::try_align(Sensor k, TimeUs t) {
   const Quat q0 = alignment_.attitude();
   if (attitude_.initialise(q0, Vec3::Zero(), start_covariance(q0, alignment_.ready())) != Status::ok) return;
   heading_aligned_ = alignment_.ready();
+#ifndef HELIEST_NO_COUPLED
+  gyro_frame_.reset(), have_first_fix_ = false;  // the alignment in flight's frame: the body axes now
+#endif
   restart_tilt_windows();  // the windows from now on are in navigation axes
   dr_.initialise_attitude(q0);
   mode_ = EstimatorMode::waiting_for_position;
@@ -142,6 +154,7 @@ void Estimator<Scalar, I, A, H>::start_translation(const GpsSample<Scalar>& s) {
   // The fix's own accuracy, where it states one, when it is worse than the configured start.
   const Scalar sh = s.sigma, sv = s.sigma_down > Scalar(0) ? s.sigma_down : s.sigma;
   for (int i = 0; i < 3; ++i) d(i) = std::max(d(i), (i < 2 ? sh * sh : sv * sv));
+  if (align_in_flight(s, d)) return;
   const bool fix_velocity = s.velocity_sigma > Scalar(0) && !carry_.active();
   Vec3 u0 = carry_.release(s.time_us, d);
   if (fix_velocity) u0 = s.velocity, d.template tail<3>().setConstant(s.velocity_sigma * s.velocity_sigma);
@@ -149,9 +162,14 @@ void Estimator<Scalar, I, A, H>::start_translation(const GpsSample<Scalar>& s) {
                         ? start_coupled(s, u0, d)
                         : translation_.initialise(s.position, u0, Matrix6<Scalar>(d.asDiagonal()));
   if (ts != Status::ok) return count(st, ts, st.invalid);
+  now_navigating(s);
+}
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+void Estimator<Scalar, I, A, H>::now_navigating(const GpsSample<Scalar>& s) {
   dr_.initialise_position(s.position);  // the unaided baseline restarts at rest
   mode_ = EstimatorMode::navigating;
-  count(st, Status::ok, st.fused);
+  count(status(Sensor::gps), Status::ok, status(Sensor::gps).fused);
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
