@@ -109,6 +109,12 @@ const Spec kSpecs[] = {
      [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
        return flag(k, v, o.scenario.tilt_aid, e);
      }},
+    {"align-in-flight", "BOOL", kEstimator,
+     "the coupled mode's start takes its tilt from GPS velocity where the tilt sensor disagrees ([coupled] "
+     "align_in_flight; default true) when the settings are matched to the sensors",
+     [](const std::string& k, const std::string& v, CliOptions& o, std::string& e) {
+       return flag(k, v, o.scenario.align_in_flight, e);
+     }},
     {"align", "HOW", kRun,
      "estimator start: sensors (aligns from the first samples, default) or truth (filters and dead reckoning "
      "start at the true state)",

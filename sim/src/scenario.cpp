@@ -130,6 +130,7 @@ heliest::EstimatorConfig<double> estimator_settings(const ScenarioConfig& c) {
   heliest::EstimatorConfig<double> e = estimator_config(c.sensors, c.alignment);
   e.filter = c.filter;
   e.coupled.tilt_aid = c.tilt_aid;
+  e.coupled.align_in_flight = c.align_in_flight;
   return e;
 }
 

@@ -152,6 +152,40 @@ TYPED_TEST(InsFlightAlignment, ItsCovarianceIsConsistentAndHasTeeth) {
   EXPECT_GT(nees_wrong / draws, hi);
 }
 
+// The test of another attitude's tilt against eq. I22's: the same attitude agrees; a turn about r1
+// of any size (a heading difference) agrees; a tilt about an axis perpendicular to r1 agrees up to
+// the chi-square bound of 2 dof on the joint covariance and not beyond it (the Mahalanobis distance
+// worked out by hand: with P_other = 0 and P_nav s_t^2 there, the bound is s_t sqrt(13.8)).
+TYPED_TEST(InsFlightAlignment, TheTiltTestBoundsTheTiltAlone) {
+  using S = TypeParam;
+  const Flight fl;
+  const Increments inc = exact_increments(fl);
+  const Window<S> w = accumulate<S>(fl, inc, 0.1, 0, nullptr);  // var_v from 0.1 m/s, exact values
+  const auto a = ins::align_in_flight<S>(w.f1, w.f2, w.acc.frame(), inputs<S>(fl, fl.truth(kT2).q, 1e-4, 0.05));
+  ASSERT_EQ(a.status, Status::ok);
+  const Eigen::Vector3d e = a.r1.template cast<double>().normalized();
+  const Eigen::Vector3d perp = e.unitOrthogonal();
+  const double s_t = std::sqrt(perp.dot(a.P_nav.template cast<double>() * perp));
+  const Matrix3<S> zero = Matrix3<S>::Zero();
+  const auto turned = [&](const Eigen::Vector3d& axis_nav, double angle) {
+    // q_other = q (x) q_corr with q_corr a navigation-frame turn (realignment.hpp's convention).
+    const Quatd q_corr = Quatd::from_rotation_vector(-axis_nav * angle);
+    return Quaternion<S>((a.q.template cast<double>() * q_corr).coeffs().template cast<S>());
+  };
+  EXPECT_TRUE(ins::tilts_agree(a, a.q, zero));
+  for (const double heading : {0.01, 0.5, 2.5}) EXPECT_TRUE(ins::tilts_agree(a, turned(e, heading), zero)) << heading;
+  const double bound = s_t * std::sqrt(13.815510557964274);
+  EXPECT_TRUE(ins::tilts_agree(a, turned(perp, 0.97 * bound), zero));
+  EXPECT_FALSE(ins::tilts_agree(a, turned(perp, 1.03 * bound), zero));
+  // The other's own covariance widens it: with P_other = s_t^2 I the bound is sqrt(2) times as far.
+  const Matrix3<S> P_other = Matrix3<S>::Identity() * S(s_t * s_t);
+  EXPECT_TRUE(ins::tilts_agree(a, turned(perp, 1.38 * bound), P_other));
+  EXPECT_FALSE(ins::tilts_agree(a, turned(perp, 1.45 * bound), P_other));
+  ins::FlightAlignment<S> failed = a;
+  failed.status = Status::degenerate_vector;
+  EXPECT_FALSE(ins::tilts_agree(failed, a.q, zero));
+}
+
 TYPED_TEST(InsFlightAlignment, BadAndDegenerateInputIsRefused) {
   using S = TypeParam;
   const Flight fl;

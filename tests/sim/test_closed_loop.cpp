@@ -183,7 +183,7 @@ TEST(Cli, HelpListsEveryOption) {
                            "--phi-cmd", "--psi-cmd", "--h-cmd", "--step-start", "--step-duration", "--control-rate",
                            "--log-rate", "--imu-rate", "--inclinometer-rate", "--compass-rate", "--gps-rate",
                            "--gps-latency", "--sigma-r", "--sigma-w", "--gyro-bias", "--sigma-q", "--sigma-attitude",
-                           "--sigma-gps", "--sigma-gps-velocity", "--pendulous", "--tilt-aid", "--guidance",
+                           "--sigma-gps", "--sigma-gps-velocity", "--pendulous", "--tilt-aid", "--align-in-flight", "--guidance",
                            "--hover-leg", "--cruise-leg", "--cruise-speed",
                            "--fault", "--can-drop", "--can-corrupt", "--can-fault-seed", "--out", "--samples",
                            "--capture", "--capture-raw", "--origin", "--interface"}) {

@@ -336,6 +336,45 @@ TEST(FaultInjection, EstimatorLearnsAGyroBiasJump) {
 }
 
 // Dropped and corrupted frames in a capture (text-level, as heliest-sim --capture writes them).
+// The coupled mode re-initialised in the coordinated turn (30 deg of bank at 20 m/s) by a 0.5 s IMU
+// outage, with a pendulous tilt sensor (in the turn it reads the bank as level) and fixes with
+// velocity; the A109 flies on the truth, the Estimator beside it aligns again from its sensors. With
+// the alignment in flight (eqs. I22-I23) the coupled filter restarts from GPS velocity; without it,
+// from the tilt sensor's attitude, off by the bank.
+TEST(FaultInjection, AnImuOutageInTheTurnRealignsFromGpsVelocity) {
+  const auto fly = [](bool align_in_flight) {
+    ScenarioConfig c;
+    c.guidance.enabled = true;
+    c.guidance.route = Route::kTurn;
+    c.guidance.hover_leg = 10, c.guidance.cruise_speed = 20, c.guidance.acceleration = 1.0;
+    c.guidance.max_tilt = 40 * kDeg;
+    c.duration = 75;
+    c.log_rate = 10;
+    c.seed = 7;
+    c.filter = heliest::FilterMode::coupled;
+    c.align_in_flight = align_in_flight;
+    c.sensors.inclinometer_mode = InclinometerMode::kPendulous;
+    c.sensors.sigma_gps_velocity = 0.05;
+    c.faults.faults = {spec("outage:imu:55:55.5")};
+    const Recorded r = record(c);
+    EXPECT_TRUE(r.summary.ok) << r.summary.message;
+    double worst_after = 0;  // from 10 s after the restart
+    for (std::size_t i = 0; i < r.t.size(); ++i)
+      if (r.t[i] >= 65.5) worst_after = std::max(worst_after, r.att_err[i].norm());
+    return std::make_pair(worst_after, r.est.back());
+  };
+  const auto [on, e_on] = fly(true);
+  const auto [off, e_off] = fly(false);
+  std::printf("IMU outage in the turn, pendulous tilt sensor: the coupled filter from 10 s after the restart at worst "
+              "%.3f deg off aligned in flight, %.2f deg from the tilt sensor\n", on / kDeg, off / kDeg);
+  EXPECT_EQ(e_on.reinitialisations, 1u);
+  EXPECT_EQ(e_on.in_flight_alignments, 1u);  // the restart's; the first start, in the hover, agreed
+  EXPECT_EQ(e_off.in_flight_alignments, 0u);
+  EXPECT_EQ(e_on.mode, heliest::EstimatorMode::navigating);
+  EXPECT_LT(on, 1 * kDeg);
+  EXPECT_GT(off, 5 * kDeg);
+}
+
 TEST(CanFaults, DropsAndFlipsAreCountedAndSeeded) {
   // A synthetic candump log: only the framing the injector reads matters (FD lines; word 3 = N = 4
   // data words, so 10 + 8 + 2 = 20 message bytes padded to a 24-byte frame).

@@ -126,20 +126,12 @@ bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>& s, con
   in.sigma_q = config_.translation.sigma_q;
   in.var_bias = attitude_.covariance().template bottomRightCorner<3, 3>().trace() / Scalar(3);
   const ins::FlightAlignment<Scalar> a = ins::align_in_flight(first_fix_, fix, gyro_frame_.frame(), in);
-  const ins::VelocityFix<Scalar> second = fix;
   first_fix_ = fix, first_fix_us_ = s.time_us;  // the next window opens here
   if (a.status != Status::ok) return count(st, a.status, st.invalid), true;
-  // The attitude filter's tilt against eq. I22's, about the two axes perpendicular to r1 (nav axes):
-  // within their joint 99.9 % the tilt sensors read gravity, and the attitude filter (the more precise
+  // Within their joint 99.9 % the tilt sensors read gravity, and the attitude filter (the more precise
   // at rest) starts the coupled filter; beyond it, they read the vehicle's acceleration too.
-  const Vec3 e = a.r1.normalized();
-  const Vec3 b1 = e.unitOrthogonal(), b2 = e.cross(b1);
-  const Vec3 dphi = R_att * a.q.small_angle_from(attitude_.quaternion());
-  const Matrix3<Scalar> S3 = R_att * attitude_.covariance().template topLeftCorner<3, 3>() * R_att.transpose() + a.P_nav;
-  const Scalar z1 = b1.dot(dphi), z2 = b2.dot(dphi);
-  const Scalar s11 = b1.dot(S3 * b1), s12 = b1.dot(S3 * b2), s22 = b2.dot(S3 * b2), det = s11 * s22 - s12 * s12;
-  const Scalar chi2_999_2dof = Scalar(13.815510557964274);  // -2 ln(0.001): chi-square's 99.9 % for 2 dof
-  if (det > Scalar(0) && (s22 * z1 * z1 - Scalar(2) * s12 * z1 * z2 + s11 * z2 * z2) <= chi2_999_2dof * det) return false;
+  if (ins::tilts_agree(a, attitude_.quaternion(), Matrix3<Scalar>(attitude_.covariance().template topLeftCorner<3, 3>())))
+    return false;
   // The coupled filter from eq. I22's attitude (eq. I23's covariance) and the fix carried from its
   // time to now along the aligned frame: dv = C_nG (U_now - U_fix) + g tau.
   using State = typename InsFilter<Scalar>::State;
@@ -150,8 +142,8 @@ bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>& s, con
   x.gyro_bias = attitude_.bias();
   const Matrix3<Scalar> R = x.q.body_to_nav();
   const Vec3 p_fix = s.position - R * l;
-  x.v = second.v + a.q_Gn.body_to_nav() * Vec3(gyro_frame_.integral() - second.U) + in.gravity * tau;
-  x.p = p_fix + (second.v + x.v) * (tau / Scalar(2));
+  x.v = fix.v + a.q_Gn.body_to_nav() * Vec3(gyro_frame_.integral() - fix.U) + in.gravity * tau;
+  x.p = p_fix + (fix.v + x.v) * (tau / Scalar(2));
   Mat15 P = Mat15::Zero();
   P.template block<3, 3>(ins::kAtt, ins::kAtt) = a.P;
   P.template block<3, 3>(ins::kGyroBias, ins::kGyroBias) = attitude_.covariance().template bottomRightCorner<3, 3>();

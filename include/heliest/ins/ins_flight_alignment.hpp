@@ -155,5 +155,24 @@ FlightAlignment<Scalar> align_in_flight(const VelocityFix<Scalar>& f1, const Vel
   return a;
 }
 
+/// Another attitude q_other (covariance P_other, delta-theta in its body axes) against eq. I22's tilt:
+/// their difference about the two axes perpendicular to r1 (the rotation about r1 is the heading
+/// source's, not tested), with the sum of the two covariances there, inside chi-square's 99.9 % for
+/// 2 dof (-2 ln 0.001 = 13.8). False for an alignment that is not ok.
+template <typename Scalar>
+bool tilts_agree(const FlightAlignment<Scalar>& a, const Quaternion<Scalar>& q_other, const Matrix3<Scalar>& P_other) {
+  using Vec3 = Vector3<Scalar>;
+  if (a.status != Status::ok) return false;
+  const Matrix3<Scalar> R = q_other.body_to_nav();
+  const Vec3 e = a.r1.normalized();
+  const Vec3 b1 = e.unitOrthogonal(), b2 = e.cross(b1);
+  const Vec3 dphi = R * a.q.small_angle_from(q_other);  // navigation axes
+  const Matrix3<Scalar> S = R * P_other * R.transpose() + a.P_nav;
+  const Scalar z1 = b1.dot(dphi), z2 = b2.dot(dphi);
+  const Scalar s11 = b1.dot(S * b1), s12 = b1.dot(S * b2), s22 = b2.dot(S * b2), det = s11 * s22 - s12 * s12;
+  const Scalar chi2_999_2dof = Scalar(13.815510557964274);
+  return det > Scalar(0) && (s22 * z1 * z1 - Scalar(2) * s12 * z1 * z2 + s11 * z2 * z2) <= chi2_999_2dof * det;
+}
+
 }  // namespace ins
 }  // namespace heliest

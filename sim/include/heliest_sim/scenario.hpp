@@ -43,6 +43,7 @@ struct ScenarioConfig {
   // The library Estimator's mode when its settings are matched to the sensors (no --config file).
   heliest::FilterMode filter = heliest::FilterMode::decoupled;
   bool tilt_aid = false;  // the coupled mode fuses the tilt sensor too ([coupled] tilt_aid)
+  bool align_in_flight = true;  // the coupled start's tilt from GPS velocity ([coupled] align_in_flight)
   Alignment alignment = Alignment::kSensors;  // how the library's Estimator starts
   ControllerGains gains;
   // Long flights: when enabled, the guidance outer loop commands theta, phi and psi instead of the
