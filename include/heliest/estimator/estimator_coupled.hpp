@@ -204,6 +204,8 @@ void Estimator<Scalar, I, A, H>::fuse_coupled(Sensor k, TimeUs t, const Update& 
   SensorStatus& st = status(k);
   if (k == Sensor::inclinometer && !config_.coupled.tilt_aid) return count(st, Status::not_used, st.unused);
   const long j = history_.at_or_after(t);
+  // Taken before the coupled filter started (a step recorded without its state): nothing to fuse it into.
+  if (j > 0 && !history_.back(std::size_t(j)).has_position) return count(st, Status::stale_sample, st.stale);
   if (j > 0) ++st.late;
   const typename InsFilter<Scalar>::Epoch at = j > 0 ? coupled_epoch(j, t) : ins_.now();
   ins_.at(at);
