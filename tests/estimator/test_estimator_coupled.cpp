@@ -340,6 +340,38 @@ TEST(EstimatorCoupled, AStartInAHoverKeepsTheTiltSensorsTilt) {
   }
 }
 
+// A compass sample taken in a step before the coupled filter started (it arrives a few steps late)
+// has nothing to be fused into at its time: counted stale, not invalid, and no flag latched.
+TEST(EstimatorCoupled, ASampleFromBeforeTheStartIsStale) {
+  Flight hover;
+  hover.V = 0, hover.Om = 0, hover.climb = 0, hover.roll_amp = 0, hover.pitch_amp = 0;
+  SensorFeed feed(41, Vector3d::Zero());
+  feed.tr = hover;
+  Estimator<double> est(coupled(0.05));
+  bool sent = false;
+  for (int k = 1; k <= 400; ++k) {
+    const double t = k * feed.dt;
+    est.push(feed.imu<double>(k));
+    if (k % 10 == 5) est.push(feed.inclinometer<double>(t)), est.push(feed.compass<double>(t));  // the last 5 steps before a fix
+    if (k % 100 == 0) {
+      GpsSample<double> g = feed.gps<double>(t);
+      g.velocity = feed.tr.velocity(t), g.velocity_sigma = 0.05;
+      est.push(g);
+    }
+    const bool before = est.coupled_filter().initialised();
+    est.step(SensorFeed::us(t));
+    if (!before && est.coupled_filter().initialised() && !sent) {
+      est.push(feed.compass<double>(t - 3 * feed.dt));  // three steps before the start, in order
+      sent = true;
+    }
+  }
+  ASSERT_TRUE(sent);
+  const auto& c = est.estimate().compass;
+  EXPECT_EQ(c.stale, 1u);
+  EXPECT_EQ(c.invalid, 0u);
+  EXPECT_EQ(est.estimate().flags_latched & flag_bad_input, 0u);
+}
+
 TEST(EstimatorCoupled, RefusedWhereItIsNotValid) {
   EstimatorConfig<double> c = coupled();
   c.coupled.sigma_accel_bias = -1;
