@@ -68,7 +68,7 @@ void Estimator<Scalar, I, A, H>::take_accelerometer(const AccelerometerSample<Sc
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::take_imu_tilt(const ImuSample<Scalar>& s, Scalar dt, const Matrix3<Scalar>& C_bn) {
   // Increments: the mean specific force over (t - dt, t], valid at the interval's middle; rates: at t.
-  const TimeUs t = s.rates ? s.time_us : s.time_us - TimeUs(std::llround(double(dt) * 5e5));
+  const TimeUs t = s.rates ? s.time_us : s.time_us - TimeUs(std::lround(dt * Scalar(5e5)));
   const Vec3 weighted = C_bn * (s.rates ? Vec3(s.delta_velocity * dt) : s.delta_velocity);
   if (!tilt_average_.add(s.time_us, t, weighted, dt, config_.attitude_sensor_period_us)) return;
   inputs_.note_derived(Sensor::inclinometer);

@@ -37,7 +37,7 @@ class VectorAverage {
   bool add(TimeUs window_time_us, TimeUs t_us, const Vec3& weighted_v, Scalar w, TimeUs period_us) {
     bool completed = false;
     if (n_ > 0 && window_time_us - start_us_ >= period_us) {
-      done_.time_us = ref_us_ + TimeUs(std::llround(double(t_sum_ / w_sum_) * 1e6));
+      done_.time_us = ref_us_ + TimeUs(std::lround(t_sum_ / w_sum_ * Scalar(1e6)));
       done_.mean = v_sum_ / w_sum_;
       done_.samples = n_;
       completed = true;

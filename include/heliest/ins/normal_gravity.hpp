@@ -37,11 +37,13 @@ struct Wgs84 {
 /// Normal gravity (m/s^2, positive down) at geodetic latitude phi (rad) and ellipsoidal height h (m), eq. I2.
 template <typename Scalar>
 Scalar normal_gravity(Scalar phi, Scalar h) {
+  // In Scalar (the same operations in the same order as in double): a float build links no double.
   using W = Wgs84;
-  const double s2 = std::sin(double(phi)) * std::sin(double(phi));
-  const double surface = W::gamma_e * (1.0 + W::k * s2) / std::sqrt(1.0 - W::e2 * s2);
-  const double hd = double(h);
-  return Scalar(surface * (1.0 - 2.0 * hd * (1.0 + W::f + W::m - 2.0 * W::f * s2) / W::a + 3.0 * hd * hd / (W::a * W::a)));
+  using S = Scalar;
+  const S s2 = std::sin(phi) * std::sin(phi);
+  const S surface = S(W::gamma_e) * (S(1) + S(W::k) * s2) / std::sqrt(S(1) - S(W::e2) * s2);
+  return surface * (S(1) - S(2) * h * (S(1) + S(W::f) + S(W::m) - S(2.0 * W::f) * s2) / S(W::a) +
+                    S(3) * h * h / S(W::a * W::a));
 }
 
 /// The navigation frame's place on the Earth and what follows from it.

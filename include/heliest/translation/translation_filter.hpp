@@ -314,16 +314,11 @@ Status TranslationFilter<Scalar>::set_config(const Config& c) {
         pos(c.gps_period) && pos(c.min_dt) && pos(c.max_dt) && c.max_dt > c.min_dt && pos(c.max_specific_force) &&
         pos(c.orthonormal_tolerance) && pos(c.initial_sigma_position) && pos(c.initial_sigma_velocity)))
     return Status::bad_noise;
-  // Configuration time, once: in double, whatever Scalar is.
-  const DiscreteSteadyState<double> d = steady_state_translation_discrete<double>(
-      double(c.sigma_q) * double(c.sigma_q), double(c.sigma_gps) * double(c.sigma_gps), double(c.gps_period));
+  // Configuration time, once, in Scalar (a float build links no double arithmetic).
+  const DiscreteSteadyState<Scalar> d =
+      steady_state_translation_discrete<Scalar>(c.sigma_q * c.sigma_q, c.sigma_gps * c.sigma_gps, c.gps_period);
   if (d.status != Status::ok) return d.status;
-  steady_.status = d.status;
-  steady_.P_prior = d.P_prior.cast<Scalar>();
-  steady_.P_posterior = d.P_posterior.cast<Scalar>();
-  steady_.K = d.K.cast<Scalar>();
-  steady_.S = Scalar(d.S);
-  steady_.iterations = d.iterations;
+  steady_ = d;
   config_ = c;
   motion_.gravity = Vec3(Scalar(0), Scalar(0), c.gravity);
   if (c.fixed_gain) P_ = per_axis(steady_prior(since_fix_));
