@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -359,7 +360,12 @@ typename InsFilter<Scalar>::Mat15 InsFilter<Scalar>::late_prior(const Epoch& at,
   lin.R0 = at.x.q.body_to_nav();
   lin.gradient = config_.nav.gravity_gradient(at.x.p);
   lin.dt = at.tau;
-  const Mat15 Phi_inv = Eigen::PartialPivLU<Mat15>(ins::ins_transition(lin).dense()).inverse();
+  const Eigen::PartialPivLU<Mat15> lu(ins::ins_transition(lin).dense());
+  // Single precision (the firmware's) column by column, keeping the allocator out of its image;
+  // double through Eigen's inverse(), as the results compared with the oracles were computed.
+  Mat15 Phi_inv;
+  if constexpr (std::is_same_v<Scalar, float>) Phi_inv = inverse_columns(lu);
+  else Phi_inv = lu.inverse();
   const Mat15 Q = ins::ins_process_noise(lin, imu_noise());
   return symmetric_part(Mat15(Mat15(Phi_inv.lazyProduct(Mat15(P_ - Q))).lazyProduct(Phi_inv.transpose())));
 }

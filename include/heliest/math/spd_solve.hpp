@@ -14,6 +14,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 namespace heliest {
 
@@ -24,6 +25,26 @@ Eigen::Matrix<Scalar, M, N> solve_columns(const Eigen::LLT<Eigen::Matrix<Scalar,
   for (int j = 0; j < N; ++j) {
     const Eigen::Matrix<Scalar, M, 1> b = B.col(j);
     X.col(j) = llt.solve(b);
+  }
+  return X;
+}
+
+/// The inverse of a matrix given as its LU factorisation (P A = L U), one column of the identity at
+/// a time by forward and back substitution on the factors: PartialPivLU::inverse() solves the
+/// identity through the blocked solver (as above), and a vector solve goes through Eigen's general
+/// matrix-vector kernels (2 KiB of a firmware's flash). Not bit for bit the blocked solver's result
+/// (its panels sum in another order).
+template <typename Scalar, int N>
+Eigen::Matrix<Scalar, N, N> inverse_columns(const Eigen::PartialPivLU<Eigen::Matrix<Scalar, N, N>>& lu) {
+  const Eigen::Matrix<Scalar, N, N>& LU = lu.matrixLU();
+  Eigen::Matrix<Scalar, N, N> X = lu.permutationP().toDenseMatrix().template cast<Scalar>();
+  for (int j = 0; j < N; ++j) {
+    for (int i = 1; i < N; ++i)  // L, unit diagonal
+      for (int k = 0; k < i; ++k) X(i, j) -= LU(i, k) * X(k, j);
+    for (int i = N - 1; i >= 0; --i) {  // U
+      for (int k = i + 1; k < N; ++k) X(i, j) -= LU(i, k) * X(k, j);
+      X(i, j) /= LU(i, i);
+    }
   }
   return X;
 }
