@@ -101,7 +101,9 @@ struct EstimatorConfig {
   std::uint16_t attitude_nis_window = 40;
   // Raw vector sensors (Estimator::push(AccelerometerSample), push(MagnetometerSample)): converted
   // to the paper's angles by attitude/vector_sensors.hpp and fused as the inclinometers and the
-  // compass (docs/estimator.md, "Raw IMU vectors").
+  // compass (docs/estimator.md, "Raw IMU vectors"). A build that defines HELIEST_NO_VECTOR_SENSORS
+  // (a Cortex-M4F's flash, whose firmware has the paper's inclinometers and compass) compiles them
+  // out: their samples are counted unused (Status::not_used), and tilt_from_imu is refused (bad_noise).
   /// rad, east positive: true heading = magnetic heading + declination.
   Scalar magnetic_declination = Scalar(0);
   /// The Earth's reference field at the site, north-east-down, in the magnetometer's unit (gauss
@@ -237,6 +239,9 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
 #endif
 #ifdef HELIEST_NO_TILT_LOWPASS
                   && c.tilt_lowpass_us == 0
+#endif
+#ifdef HELIEST_NO_VECTOR_SENSORS
+                  && !c.tilt_from_imu
 #endif
       ;
   return ok ? Status::ok : Status::bad_noise;

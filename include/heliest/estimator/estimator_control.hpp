@@ -73,11 +73,13 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
   if (mode_ == EstimatorMode::waiting_for_attitude) {
     imu_.accept(s, v.dt, config_.imu_period_us, config_.max_imu_gap_us);
     count(st, Status::not_initialised, st.unused);
+#ifndef HELIEST_NO_VECTOR_SENSORS
     if (config_.tilt_from_imu) take_imu_tilt(s, v.dt, Matrix3<Scalar>::Identity());  // aligns the attitude
+#endif
     return;
   }
   const Quat q_before = current_attitude();
-  const Matrix3<Scalar> C_before = q_before.body_to_nav();
+  [[maybe_unused]] const Matrix3<Scalar> C_before = q_before.body_to_nav();  // tilt_from_imu's
   if (v.interval == ImuInterval::lost_frames) {  // hold the last sample over the lost frames
     const ImuSample<Scalar> b = imu_.bridge(v.missing);
     propagate(b.delta_theta, b.delta_velocity, b.rates, v.missing);
@@ -102,9 +104,11 @@ void Estimator<Scalar, I, A, H>::process_imu(const ImuSample<Scalar>& s) {
 #endif
   // After the step (its attitude is recorded); an increment's force is in the mean of the interval's
   // start and end axes, as the translational filter takes it (nominal_motion.hpp).
+#ifndef HELIEST_NO_VECTOR_SENSORS
   if (config_.tilt_from_imu)
     take_imu_tilt(s, v.dt, s.rates ? Matrix3<Scalar>(current_attitude().body_to_nav())
                                    : Matrix3<Scalar>((C_before + current_attitude().body_to_nav()) / Scalar(2)));
+#endif
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>

@@ -11,13 +11,23 @@ namespace heliest {
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::fuse(Queue k) {
+#ifndef HELIEST_NO_VECTOR_SENSORS
   if (k == Queue::accelerometer) {
     take_accelerometer(*inputs_.accelerometer().front());
     inputs_.accelerometer().pop();
   } else if (k == Queue::magnetometer) {
     fuse_magnetometer(*inputs_.magnetometer().front());
     inputs_.magnetometer().pop();
-  } else if (k == Queue::inclinometer) {
+  } else
+#else  // a flash-limited build's switch (estimator_config.hpp): the raw vectors counted unused
+  if (k == Queue::accelerometer || k == Queue::magnetometer) {
+    SensorStatus& st = status(k == Queue::accelerometer ? Sensor::inclinometer : Sensor::compass);
+    count(st, Status::not_used, st.unused);
+    if (k == Queue::accelerometer) inputs_.accelerometer().pop();
+    else inputs_.magnetometer().pop();
+  } else
+#endif
+  if (k == Queue::inclinometer) {
     const InclinometerSample<Scalar>& s = *inputs_.inclinometer().front();
     fuse_attitude_sensor(
         Sensor::inclinometer, s.time_us, Vec3(s.roll, s.pitch, Scalar(0)), [&] { alignment_.inclinometers(s.roll, s.pitch, s.time_us); },
