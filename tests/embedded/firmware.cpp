@@ -23,9 +23,17 @@ using Quat = heliest::Quaternion<float>;
 
 std::uint8_t code(heliest::Status s) { return static_cast<std::uint8_t>(s); }
 
-/// heliest::Estimator<float>: the paper's composition, its multi-rate loop and dead reckoning.
+// The firmware's rings and history (Estimator's template parameters): step() runs once per pushed IMU
+// sample, so the rings hold one sample each in use (the smallest ring is 2); the history covers the
+// default max_latency_us (300 ms at 100 Hz: 31 steps).
+using FirmwareEstimator = heliest::Estimator<float, 2, 2, 32>;
+
+/// heliest::Estimator<float>: the paper's composition, its multi-rate loop and dead reckoning, in the
+/// mode chosen at init.
 class EstimatorBackend {
  public:
+  explicit EstimatorBackend(const FirmwareEstimator::Config& c) : estimator_(c) {}
+
   std::uint8_t init(const Quat& q0, const Vec3& r0) { return code(estimator_.initialise(q0, r0)); }
 
   void step(const heliest_fw_input& in, heliest_fw_output& out) {
@@ -42,6 +50,10 @@ class EstimatorBackend {
       heliest::GpsSample<float> gps;
       gps.time_us = t;
       gps.position = Vec3(in.gps_ned[0], in.gps_ned[1], in.gps_ned[2]);
+      if (in.has_gps_velocity) {
+        gps.velocity = Vec3(in.gps_velocity_ned[0], in.gps_velocity_ned[1], in.gps_velocity_ned[2]);
+        gps.velocity_sigma = in.gps_velocity_sigma;
+      }
       estimator_.push(gps);
     }
     const heliest::Estimate<float>& e = estimator_.step(t);
@@ -56,7 +68,7 @@ class EstimatorBackend {
   }
 
  private:
-  heliest::Estimator<float> estimator_;
+  FirmwareEstimator estimator_;
 };
 
 using Backend = EstimatorBackend;
@@ -67,10 +79,26 @@ Backend* backend = nullptr;
 
 }  // namespace
 
-extern "C" std::uint8_t heliest_fw_init(const float quaternion[4], const float position[3]) {
-  backend = new (storage) Backend();
+extern "C" std::uint8_t heliest_fw_init_mode(const float quaternion[4], const float position[3], std::uint8_t mode,
+                                             float latitude, float height) {
+  FirmwareEstimator::Config c;
+  if (mode == HELIEST_FW_COUPLED) {
+    c.filter = heliest::FilterMode::coupled;
+#ifndef HELIEST_NO_COUPLED
+    c.coupled.nav.latitude = latitude;
+    c.coupled.nav.height = height;
+#endif
+  } else if (mode != HELIEST_FW_DECOUPLED) {
+    c.filter = static_cast<heliest::FilterMode>(mode);  // refused by the config's validation
+  }
+  static_cast<void>(latitude), static_cast<void>(height);
+  backend = new (storage) Backend(c);
   return backend->init(Quat(quaternion[0], quaternion[1], quaternion[2], quaternion[3]),
                        Vec3(position[0], position[1], position[2]));
+}
+
+extern "C" std::uint8_t heliest_fw_init(const float quaternion[4], const float position[3]) {
+  return heliest_fw_init_mode(quaternion, position, HELIEST_FW_DECOUPLED, 0.f, 0.f);
 }
 
 extern "C" void heliest_fw_step(const heliest_fw_input* in, heliest_fw_output* out) {
