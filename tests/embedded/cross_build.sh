@@ -41,9 +41,11 @@ cpu=(-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb)
 # (-Wdouble-promotion is an error, no software double is linked; the check below); the raw vector
 # sensors are compiled out (HELIEST_NO_VECTOR_SENSORS, 9.2 KiB: this firmware has the paper's
 # inclinometers and compass); trig.cpp replaces newlib's sinf, cosf, tanf and asinf, startup.cpp
-# its errno. Coupled mode in: 113 032 B of text, with the heap linked, before; 65 176 B after.
+# its errno. Coupled mode in: 113 032 B of text, with the heap linked, before; 65 176 B after. The
+# coupled mode's alignment in flight (HELIEST_NO_FLIGHT_ALIGNMENT: 6.5 KiB of text and 96 B of RAM)
+# is compiled out: the firmware's coupled filter starts at the first fix from the attitude filter.
 flags=("${cpu[@]}" -Os -flto -fno-math-errno -std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections
-       -fdata-sections -DNDEBUG -DHELIEST_NO_REST_DETECTION -DHELIEST_NO_TILT_LOWPASS -DHELIEST_NO_VECTOR_SENSORS -DEIGEN_UNROLLING_LIMIT=0
+       -fdata-sections -DNDEBUG -DHELIEST_NO_REST_DETECTION -DHELIEST_NO_TILT_LOWPASS -DHELIEST_NO_VECTOR_SENSORS -DHELIEST_NO_FLIGHT_ALIGNMENT -DEIGEN_UNROLLING_LIMIT=0
        -DEIGEN_GEMM_TO_COEFFBASED_THRESHOLD=1000 -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion
        -I"$src" -I"$inc" -isystem "$eigen")
 nm=arm-none-eabi-nm

@@ -43,6 +43,9 @@
 #include "heliest/translation/translation_filter.hpp"
 #ifndef HELIEST_NO_COUPLED  // a flash-limited build's switch (estimator_config.hpp)
 #include "heliest/estimator/coupled_aiding.hpp"
+#endif
+#if !defined(HELIEST_NO_COUPLED) && !defined(HELIEST_NO_FLIGHT_ALIGNMENT)  // estimator_config.hpp
+#define HELIEST_FLIGHT_ALIGNMENT 1
 #include "heliest/ins/ins_flight_alignment.hpp"
 #endif
 
@@ -269,6 +272,8 @@ class Estimator {
 #ifndef HELIEST_NO_COUPLED
   CoupledAiding<Scalar> ins_;
   Vec3 coupled_velocity_before_ = Vec3::Zero();  // the coupled filter's velocity before the step (its acceleration)
+#endif
+#ifdef HELIEST_FLIGHT_ALIGNMENT
   ins::GyroFrameIntegral<Scalar> gyro_frame_;     // eq. I22's, from the attitude filter's start to the coupled one's
   ins::VelocityFix<Scalar> first_fix_;            // the open window of the alignment in flight, and its time
   TimeUs first_fix_us_ = 0;

@@ -62,7 +62,12 @@ struct CoupledSettings {
   /// accelerometers' integral in the gyros' frame, when the attitude filter's tilt disagrees with it
   /// (the tilt sensors read the vehicle's acceleration too); otherwise from the attitude filter, as
   /// without velocity (the first fix starts it). Off: the first fix starts it from the attitude filter.
+  /// HELIEST_NO_FLIGHT_ALIGNMENT (a flash-limited build's switch) compiles it out: off, and refused on.
+#ifndef HELIEST_NO_FLIGHT_ALIGNMENT
   bool align_in_flight = true;
+#else
+  bool align_in_flight = false;
+#endif
   TimeUs alignment_span_us = 1000000;
 };
 
@@ -250,6 +255,9 @@ constexpr Status validate(const EstimatorConfig<Scalar>& c) {
 #endif
 #ifdef HELIEST_NO_VECTOR_SENSORS
                   && !c.tilt_from_imu
+#endif
+#if defined(HELIEST_NO_FLIGHT_ALIGNMENT) && !defined(HELIEST_NO_COUPLED)
+                  && !c.coupled.align_in_flight
 #endif
       ;
   return ok ? Status::ok : Status::bad_noise;

@@ -116,7 +116,7 @@ Status Estimator<Scalar, I, A, H>::propagate(const Vec3& dtheta, const Vec3& dve
   if (coupled_navigating()) return propagate_coupled(dtheta, dvel, rates, dt);
   const Status st = rates ? attitude_.propagate(dtheta, dt) : attitude_.propagate_increment(dtheta, dt);
   if (st != Status::ok) return st;
-#ifndef HELIEST_NO_COUPLED
+#ifdef HELIEST_FLIGHT_ALIGNMENT
   // The alignment in flight's gyro frame turns with the attitude filter's bias-corrected increments
   // less the Earth's rate (it stays fixed in the navigation frame: eq. I22's C_nG is constant).
   if (config_.filter == FilterMode::coupled && config_.coupled.align_in_flight) {
@@ -142,7 +142,7 @@ void Estimator<Scalar, I, A, H>::try_align(Sensor k, TimeUs t) {
   const Quat q0 = alignment_.attitude();
   if (attitude_.initialise(q0, Vec3::Zero(), start_covariance(q0, alignment_.ready())) != Status::ok) return;
   heading_aligned_ = alignment_.ready();
-#ifndef HELIEST_NO_COUPLED
+#ifdef HELIEST_FLIGHT_ALIGNMENT
   gyro_frame_.reset(), have_first_fix_ = false;  // the alignment in flight's frame: the body axes now
 #endif
   restart_tilt_windows();  // the windows from now on are in navigation axes

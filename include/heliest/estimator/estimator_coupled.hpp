@@ -19,6 +19,8 @@ void Estimator<Scalar, I, A, H>::record_step(TimeUs t, Scalar dt) {
     const auto& x = ins_.state();
     return history_.record({t, dt, x.q, x.p, x.v, Vec3((x.v - coupled_velocity_before_) / dt), true});
   }
+#endif
+#ifdef HELIEST_FLIGHT_ALIGNMENT
   // Waiting for the coupled start: no position yet; the record's velocity is the alignment in flight's
   // integral U (eq. I22, its rate over the step beside it), so that a late fix finds U at its time.
   if (config_.filter == FilterMode::coupled && config_.coupled.align_in_flight)
@@ -93,70 +95,6 @@ Status Estimator<Scalar, I, A, H>::start_coupled(const GpsSample<Scalar>& s, con
   const Scalar sa = config_.coupled.initial_sigma_accel_bias;
   P.template block<3, 3>(ins::kAccelBias, ins::kAccelBias) = Matrix3<Scalar>::Identity() * (sa * sa);
   return ins_.initialise(x, P);
-}
-
-template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>& s, const Vector6<Scalar>& d) {
-  if (config_.filter != FilterMode::coupled || !config_.coupled.align_in_flight || !(s.velocity_sigma > Scalar(0)))
-    return false;
-  SensorStatus& st = status(Sensor::gps);
-  const long j = history_.at_or_after(s.time_us);
-  if (j < 0) return count(st, Status::stale_sample, st.stale), true;
-  // Eq. I22 at the IMU: the antenna's velocity less the lever arm's turning (the attitude filter's).
-  const Matrix3<Scalar> R_att = attitude_.quaternion().body_to_nav();
-  const Vec3& l = config_.coupled.lever_arm;
-  ins::VelocityFix<Scalar> fix;
-  fix.v = s.velocity - R_att * attitude_.rate().cross(l);
-  fix.U = history_.velocity_at(j, s.time_us);
-  fix.var_v = s.velocity_sigma * s.velocity_sigma;
-  const TimeUs span = config_.coupled.alignment_span_us;
-  if (!have_first_fix_ || s.time_us - first_fix_us_ > 3 * span || s.time_us <= first_fix_us_) {
-    first_fix_ = fix, first_fix_us_ = s.time_us, have_first_fix_ = true;  // the window opens here
-    return count(st, Status::ok, st.fused), true;
-  }
-  if (s.time_us - first_fix_us_ < span) return count(st, Status::ok, st.fused), true;  // still open
-  fix.t = seconds<Scalar>(s.time_us - first_fix_us_);
-  first_fix_.t = Scalar(0);
-  ins::FlightAlignmentInputs<Scalar> in;
-  const auto& nav = ins_.config().nav;
-  in.gravity = nav.gravity(Vec3(s.position - R_att * l));
-  in.earth_rate = nav.earth_rate();
-  in.heading_source = attitude_.quaternion();
-  in.var_heading = heading_aligned_ ? heading_variance() : unobserved_heading_sigma<Scalar>() * unobserved_heading_sigma<Scalar>();
-  in.sigma_q = config_.translation.sigma_q;
-  in.var_bias = attitude_.covariance().template bottomRightCorner<3, 3>().trace() / Scalar(3);
-  const ins::FlightAlignment<Scalar> a = ins::align_in_flight(first_fix_, fix, gyro_frame_.frame(), in);
-  first_fix_ = fix, first_fix_us_ = s.time_us;  // the next window opens here
-  if (a.status != Status::ok) return count(st, a.status, st.invalid), true;
-  // Within their joint 99.9 % the tilt sensors read gravity, and the attitude filter (the more precise
-  // at rest) starts the coupled filter; beyond it, they read the vehicle's acceleration too.
-  if (ins::tilts_agree(a, attitude_.quaternion(), Matrix3<Scalar>(attitude_.covariance().template topLeftCorner<3, 3>())))
-    return false;
-  // The coupled filter from eq. I22's attitude (eq. I23's covariance) and the fix carried from its
-  // time to now along the aligned frame: dv = C_nG (U_now - U_fix) + g tau.
-  using State = typename InsFilter<Scalar>::State;
-  using Mat15 = ins::Matrix15<Scalar>;
-  const Scalar tau = history_.time_since(j, s.time_us);
-  State x;
-  x.q = a.q;
-  x.gyro_bias = attitude_.bias();
-  const Matrix3<Scalar> R = x.q.body_to_nav();
-  const Vec3 p_fix = s.position - R * l;
-  x.v = fix.v + a.q_Gn.body_to_nav() * Vec3(gyro_frame_.integral() - fix.U) + in.gravity * tau;
-  x.p = p_fix + (fix.v + x.v) * (tau / Scalar(2));
-  Mat15 P = Mat15::Zero();
-  P.template block<3, 3>(ins::kAtt, ins::kAtt) = a.P;
-  P.template block<3, 3>(ins::kGyroBias, ins::kGyroBias) = attitude_.covariance().template bottomRightCorner<3, 3>();
-  P.template block<3, 3>(ins::kPos, ins::kPos) = d.template head<3>().asDiagonal();
-  const Scalar sq = config_.translation.sigma_q;
-  P.template block<3, 3>(ins::kVel, ins::kVel) = Matrix3<Scalar>::Identity() * (fix.var_v + sq * sq * tau);
-  const Scalar sa = config_.coupled.initial_sigma_accel_bias;
-  P.template block<3, 3>(ins::kAccelBias, ins::kAccelBias) = Matrix3<Scalar>::Identity() * (sa * sa);
-  if (const Status ts = ins_.initialise(x, P); ts != Status::ok) return count(st, ts, st.invalid), true;
-  carry_.cancel();  // the fix's own velocity, not the one carried over a gap
-  ++estimate_.in_flight_alignments;
-  now_navigating(s);
-  return true;
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
@@ -282,10 +220,6 @@ Status Estimator<Scalar, I, A, H>::start_coupled(const GpsSample<Scalar>&, const
   return Status::bad_noise;
 }
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>&, const Vector6<Scalar>&) {
-  return false;
-}
-template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::fuse_gps_coupled(const GpsSample<Scalar>&, long) {}
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 template <typename Update>
@@ -298,6 +232,83 @@ bool Estimator<Scalar, I, A, H>::guard_coupled() {
 }
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::publish_coupled() {}
+
+#endif
+
+// The alignment in flight (ins_flight_alignment.hpp); where HELIEST_NO_COUPLED or
+// HELIEST_NO_FLIGHT_ALIGNMENT compiles it out, the first fix starts the coupled filter.
+#ifdef HELIEST_FLIGHT_ALIGNMENT
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>& s, const Vector6<Scalar>& d) {
+  if (config_.filter != FilterMode::coupled || !config_.coupled.align_in_flight || !(s.velocity_sigma > Scalar(0)))
+    return false;
+  SensorStatus& st = status(Sensor::gps);
+  const long j = history_.at_or_after(s.time_us);
+  if (j < 0) return count(st, Status::stale_sample, st.stale), true;
+  // Eq. I22 at the IMU: the antenna's velocity less the lever arm's turning (the attitude filter's).
+  const Matrix3<Scalar> R_att = attitude_.quaternion().body_to_nav();
+  const Vec3& l = config_.coupled.lever_arm;
+  ins::VelocityFix<Scalar> fix;
+  fix.v = s.velocity - R_att * attitude_.rate().cross(l);
+  fix.U = history_.velocity_at(j, s.time_us);
+  fix.var_v = s.velocity_sigma * s.velocity_sigma;
+  const TimeUs span = config_.coupled.alignment_span_us;
+  if (!have_first_fix_ || s.time_us - first_fix_us_ > 3 * span || s.time_us <= first_fix_us_) {
+    first_fix_ = fix, first_fix_us_ = s.time_us, have_first_fix_ = true;  // the window opens here
+    return count(st, Status::ok, st.fused), true;
+  }
+  if (s.time_us - first_fix_us_ < span) return count(st, Status::ok, st.fused), true;  // still open
+  fix.t = seconds<Scalar>(s.time_us - first_fix_us_);
+  first_fix_.t = Scalar(0);
+  ins::FlightAlignmentInputs<Scalar> in;
+  const auto& nav = ins_.config().nav;
+  in.gravity = nav.gravity(Vec3(s.position - R_att * l));
+  in.earth_rate = nav.earth_rate();
+  in.heading_source = attitude_.quaternion();
+  in.var_heading = heading_aligned_ ? heading_variance() : unobserved_heading_sigma<Scalar>() * unobserved_heading_sigma<Scalar>();
+  in.sigma_q = config_.translation.sigma_q;
+  in.var_bias = attitude_.covariance().template bottomRightCorner<3, 3>().trace() / Scalar(3);
+  const ins::FlightAlignment<Scalar> a = ins::align_in_flight(first_fix_, fix, gyro_frame_.frame(), in);
+  first_fix_ = fix, first_fix_us_ = s.time_us;  // the next window opens here
+  if (a.status != Status::ok) return count(st, a.status, st.invalid), true;
+  // Within their joint 99.9 % the tilt sensors read gravity, and the attitude filter (the more precise
+  // at rest) starts the coupled filter; beyond it, they read the vehicle's acceleration too.
+  if (ins::tilts_agree(a, attitude_.quaternion(), Matrix3<Scalar>(attitude_.covariance().template topLeftCorner<3, 3>())))
+    return false;
+  // The coupled filter from eq. I22's attitude (eq. I23's covariance) and the fix carried from its
+  // time to now along the aligned frame: dv = C_nG (U_now - U_fix) + g tau.
+  using State = typename InsFilter<Scalar>::State;
+  using Mat15 = ins::Matrix15<Scalar>;
+  const Scalar tau = history_.time_since(j, s.time_us);
+  State x;
+  x.q = a.q;
+  x.gyro_bias = attitude_.bias();
+  const Matrix3<Scalar> R = x.q.body_to_nav();
+  const Vec3 p_fix = s.position - R * l;
+  x.v = fix.v + a.q_Gn.body_to_nav() * Vec3(gyro_frame_.integral() - fix.U) + in.gravity * tau;
+  x.p = p_fix + (fix.v + x.v) * (tau / Scalar(2));
+  Mat15 P = Mat15::Zero();
+  P.template block<3, 3>(ins::kAtt, ins::kAtt) = a.P;
+  P.template block<3, 3>(ins::kGyroBias, ins::kGyroBias) = attitude_.covariance().template bottomRightCorner<3, 3>();
+  P.template block<3, 3>(ins::kPos, ins::kPos) = d.template head<3>().asDiagonal();
+  const Scalar sq = config_.translation.sigma_q;
+  P.template block<3, 3>(ins::kVel, ins::kVel) = Matrix3<Scalar>::Identity() * (fix.var_v + sq * sq * tau);
+  const Scalar sa = config_.coupled.initial_sigma_accel_bias;
+  P.template block<3, 3>(ins::kAccelBias, ins::kAccelBias) = Matrix3<Scalar>::Identity() * (sa * sa);
+  if (const Status ts = ins_.initialise(x, P); ts != Status::ok) return count(st, ts, st.invalid), true;
+  carry_.cancel();  // the fix's own velocity, not the one carried over a gap
+  ++estimate_.in_flight_alignments;
+  now_navigating(s);
+  return true;
+}
+
+#else
+
+template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
+bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>&, const Vector6<Scalar>&) {
+  return false;
+}
 
 #endif
 
