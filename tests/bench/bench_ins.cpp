@@ -1,6 +1,7 @@
-// The coupled inertial filter (docs/ins.md): one IMU step (strapdown, Phi, Q_d, the covariance), the
-// covariance propagation alone by Phi's blocks (eq. I13) against the dense 15 x 15 product, and a
-// step with a GPS position and velocity fix; float and double.
+// The coupled inertial filter (docs/ins.md): one IMU step (strapdown, Phi, Q_d, the covariance), its
+// parts alone (Phi, eqs. I8-I12; Q_d, eq. I14; the strapdown step, eqs. 10, I5, I6; the covariance
+// propagation by Phi's blocks, eq. I13, against the dense 15 x 15 product), and a step with a GPS
+// position and velocity fix; float and double.
 #include <benchmark/benchmark.h>
 
 #include "heliest/ins/ins_filter.hpp"
@@ -58,9 +59,68 @@ heliest::ins::Matrix15<S> some_covariance() {
 }
 
 template <typename S>
+heliest::ins::ImuNoise<S> imu_noise() {
+  heliest::ins::ImuNoise<S> n;
+  n.sigma_r = S(2e-3);
+  n.sigma_w = S(3e-4);
+  n.sigma_q = S(0.08);
+  n.sigma_ab = S(2e-3);
+  return n;
+}
+
+// The step's parts. The rate varies a little from call to call, as in Step.
+template <typename S>
+void Transition(benchmark::State& state) {
+  auto s = linearisation<S>();
+  int i = 0;
+  for (auto _ : state) {
+    ++i;
+    s.w.x() = S(0.1) + S(1e-4) * S(i & 15);
+    auto T = heliest::ins::ins_transition(s);
+    benchmark::DoNotOptimize(T);
+  }
+}
+
+template <typename S>
+void ProcessNoise(benchmark::State& state) {
+  auto s = linearisation<S>();
+  const auto n = imu_noise<S>();
+  int i = 0;
+  for (auto _ : state) {
+    ++i;
+    s.w.x() = S(0.1) + S(1e-4) * S(i & 15);
+    auto Q = heliest::ins::ins_process_noise_blocks(s, n);
+    benchmark::DoNotOptimize(Q);
+  }
+}
+
+template <typename S>
+void Nominal(benchmark::State& state) {
+  heliest::ins::NavFrame<S> nav;
+  nav.latitude = S(0.6);
+  heliest::ins::NominalState<S> x;
+  x.q = heliest::Quaternion<S>::from_rotation_vector(heliest::Vector3<S>(S(0.1), S(-0.2), S(0.3)));
+  heliest::ins::StrapdownStep<S> st;
+  st.dt = S(0.01);
+  st.dtheta_prev = dtheta<S>(0);
+  st.dv_prev = dvel<S>(0);
+  int i = 0;
+  for (auto _ : state) {
+    ++i;
+    st.dtheta = dtheta<S>(i);
+    st.dv = dvel<S>(i);
+    st.w_start = st.w_end = st.dtheta / st.dt;
+    heliest::ins::propagate_nominal(x, st, nav);
+    benchmark::DoNotOptimize(x);
+  }
+}
+
+// Eq. I13 with the filter's Q_d.
+template <typename S>
 void CovarianceByBlocks(benchmark::State& state) {
-  const auto T = heliest::ins::ins_transition(linearisation<S>());
-  const heliest::ins::Matrix15<S> Q = heliest::ins::Matrix15<S>::Identity() * S(1e-6);
+  const auto lin = linearisation<S>();
+  const auto T = heliest::ins::ins_transition(lin);
+  const auto Q = heliest::ins::ins_process_noise_blocks(lin, imu_noise<S>());
   heliest::ins::Matrix15<S> P = some_covariance<S>();
   for (auto _ : state) {
     P = heliest::ins::propagate_covariance(T, P, Q) * S(0.5);  // scaled: the figures stay finite
@@ -70,8 +130,9 @@ void CovarianceByBlocks(benchmark::State& state) {
 
 template <typename S>
 void CovarianceDense(benchmark::State& state) {
-  const heliest::ins::Matrix15<S> Phi = heliest::ins::ins_transition(linearisation<S>()).dense();
-  const heliest::ins::Matrix15<S> Q = heliest::ins::Matrix15<S>::Identity() * S(1e-6);
+  const auto lin = linearisation<S>();
+  const heliest::ins::Matrix15<S> Phi = heliest::ins::ins_transition(lin).dense();
+  const heliest::ins::Matrix15<S> Q = heliest::ins::ins_process_noise(lin, imu_noise<S>());
   heliest::ins::Matrix15<S> P = some_covariance<S>();
   for (auto _ : state) {
     heliest::ins::Matrix15<S> N = Phi * P * Phi.transpose() + Q;
@@ -97,6 +158,12 @@ void StepAndGps(benchmark::State& state) {
 
 BENCHMARK_TEMPLATE(Step, double);
 BENCHMARK_TEMPLATE(Step, float);
+BENCHMARK_TEMPLATE(Transition, double);
+BENCHMARK_TEMPLATE(Transition, float);
+BENCHMARK_TEMPLATE(ProcessNoise, double);
+BENCHMARK_TEMPLATE(ProcessNoise, float);
+BENCHMARK_TEMPLATE(Nominal, double);
+BENCHMARK_TEMPLATE(Nominal, float);
 BENCHMARK_TEMPLATE(CovarianceByBlocks, double);
 BENCHMARK_TEMPLATE(CovarianceByBlocks, float);
 BENCHMARK_TEMPLATE(CovarianceDense, double);

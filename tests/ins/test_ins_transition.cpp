@@ -3,15 +3,19 @@
 // integrated as a product of 2000 matrix exponentials, each of the dynamics frozen at its sub-step's
 // midpoint, and the noise by Van Loan's method on each sub-step (Eigen's MatrixFunctions, scaling and
 // squaring). At the IMU period (10 ms) and at ten times it; every block is held to the truncation
-// the header states. The sparse covariance propagation (eq. I13) against the dense Phi P Phi^T + Q.
+// the header states. The covariance propagation by blocks (eq. I13, ins_covariance.hpp) against the
+// dense Phi P Phi^T + Q.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "heliest/ins/ins_covariance.hpp"
 #include "heliest/ins/ins_process_noise.hpp"
 #include "heliest/ins/ins_transition.hpp"
 #include "heliest/ins/normal_gravity.hpp"
@@ -179,25 +183,71 @@ TYPED_TEST(InsTransition, EveryBlockOfTheProcessNoiseMatchesVanLoanToItsStatedOr
   }
 }
 
+// max |A_ij - Ref_ij| / sqrt(Ref_ii Ref_jj): each entry against the scale a covariance gives it, so
+// that a wrong small block is not hidden behind a large one.
+double scaled_error(const MatrixXd& A, const MatrixXd& Ref) {
+  double e = 0;
+  for (int i = 0; i < Ref.rows(); ++i)
+    for (int j = 0; j < Ref.cols(); ++j)
+      e = std::max(e, std::fabs(A(i, j) - Ref(i, j)) / std::sqrt(Ref(i, i) * Ref(j, j)));
+  return e;
+}
+
+// A step of random rate, specific force, attitude and period, with a gravity gradient and an Earth
+// rate far above the real ones (every block of Phi weighs in) and noise densities that make Q_d's
+// blocks the size of P's.
+Case random_case(heliest::test::Rng& rng) {
+  Case c;
+  c.R0 = Eigen::AngleAxisd(3.0 * rng.uniform(), rng.unit3()).toRotationMatrix();
+  c.w = rng.normal3(1.5);
+  c.f = rng.normal3(4.0) + Vector3d(0, 0, -9.81);
+  c.W = rng.normal3(0.05);
+  c.G = rng.normal3(0.5);
+  const double periods[3] = {0.0025, 0.01, 0.1};
+  c.dt = periods[static_cast<int>(3.0 * rng.uniform()) % 3];
+  c.sigma_r = c.sigma_w = c.sigma_q = c.sigma_ab = 1.0 / std::sqrt(c.dt);  // sigma^2 dt = 1
+  return c;
+}
+
+// Eq. I13 by blocks against the dense Phi P Phi^T + Q_d, both from the same Phi and Q_d blocks, the
+// dense one in double: the two orders of the same sums agree to rounding, entry by entry against the
+// covariance's own scale (bounds 1e-14 in double, 3e-6 in float: 6.1e-16 and 3.2e-7 here), over 40
+// steps, each from a random P and from P = 0 (which leaves Q_d alone: every block of it placed).
+// And P' is exactly symmetric, bit for bit.
 TYPED_TEST(InsTransition, SparsePropagationEqualsTheDenseProduct) {
   using Scalar = TypeParam;
-  const Case c = make_case(0.01);
-  const auto lin = linearisation<Scalar>(c);
-  const auto T = heliest::ins::ins_transition(lin);
+  using Mat15 = heliest::ins::Matrix15<Scalar>;
+  const double tol = heliest::test::is_float<Scalar> ? 3e-6 : 1e-14;
   heliest::test::Rng rng(7);
-  Eigen::Matrix<double, 15, 15> L;
-  for (int i = 0; i < 15; ++i)
-    for (int j = 0; j < 15; ++j) L(i, j) = rng.normal();
-  const heliest::ins::Matrix15<Scalar> P = (L * L.transpose() + Eigen::Matrix<double, 15, 15>::Identity()).cast<Scalar>();
-  heliest::ins::ImuNoise<Scalar> n;
-  n.sigma_r = Scalar(c.sigma_r);
-  n.sigma_q = Scalar(c.sigma_q);
-  const heliest::ins::Matrix15<Scalar> Q = heliest::ins::ins_process_noise(lin, n);
-  const heliest::ins::Matrix15<Scalar> Phi = T.dense();
-  const heliest::ins::Matrix15<Scalar> dense = Phi * P * Phi.transpose() + Q;
-  const heliest::ins::Matrix15<Scalar> sparse = heliest::ins::propagate_covariance(T, P, Q);
-  EXPECT_LT(rel_error(sparse, dense, 1.0), 20 * Tol<Scalar>::rel);
-  EXPECT_EQ(sparse, sparse.transpose());
+  double worst = 0, worst_q = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Case c = random_case(rng);
+    const auto lin = linearisation<Scalar>(c);
+    const auto T = heliest::ins::ins_transition(lin);
+    heliest::ins::ImuNoise<Scalar> n;
+    n.sigma_r = Scalar(c.sigma_r);
+    n.sigma_w = Scalar(c.sigma_w);
+    n.sigma_q = Scalar(c.sigma_q);
+    n.sigma_ab = Scalar(c.sigma_ab);
+    const auto Q = heliest::ins::ins_process_noise_blocks(lin, n);
+    Eigen::Matrix<double, 15, 15> L;
+    for (int i = 0; i < 15; ++i)
+      for (int j = 0; j < 15; ++j) L(i, j) = rng.normal();
+    const Mat15 P = (L * L.transpose() + Eigen::Matrix<double, 15, 15>::Identity()).cast<Scalar>();
+    const MatrixXd Phi = T.dense().template cast<double>(), Qd = Q.dense().template cast<double>();
+    const MatrixXd dense = Phi * P.template cast<double>() * Phi.transpose() + Qd;
+    const Mat15 sparse = heliest::ins::propagate_covariance(T, P, Q);
+    const Mat15 noise_only = heliest::ins::propagate_covariance(T, Mat15(Mat15::Zero()), Q);
+    const double e = scaled_error(sparse.template cast<double>(), dense);
+    const double eq = scaled_error(noise_only.template cast<double>(), Qd);
+    EXPECT_LT(e, tol) << "step " << k << " dt " << c.dt;
+    EXPECT_LT(eq, tol) << "step " << k << " dt " << c.dt << ": Q_d alone";
+    EXPECT_EQ(sparse, sparse.transpose()) << "step " << k;
+    EXPECT_EQ(noise_only, noise_only.transpose()) << "step " << k;
+    worst = std::max(worst, e);
+    worst_q = std::max(worst_q, eq);
+  }
+  std::printf("worst scaled error %.3g, Q_d alone %.3g (bound %.3g)\n", worst, worst_q, tol);
 }
 
 }  // namespace

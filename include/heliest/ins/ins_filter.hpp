@@ -30,6 +30,7 @@
 #include "heliest/common/innovation.hpp"
 #include "heliest/common/status.hpp"
 #include "heliest/common/update_result.hpp"
+#include "heliest/ins/ins_covariance.hpp"
 #include "heliest/ins/ins_filter_config.hpp"
 #include "heliest/ins/ins_measurements.hpp"
 #include "heliest/ins/ins_nominal.hpp"
@@ -294,7 +295,7 @@ Status InsFilter<Scalar>::propagate(const Vec3& delta_theta, const Vec3& delta_v
   lin.gradient = config_.nav.gravity_gradient(x_.p);
   lin.dt = dt;
   const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
-  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise(lin, imu_noise()));  // eq. I13
+  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise_blocks(lin, imu_noise()));  // eq. I13
   ins::propagate_nominal(x_, s, config_.nav);                                  // eqs. 10, I5, I6
   prev_dtheta_ = s.dtheta;
   prev_dv_ = s.dv;
@@ -371,7 +372,7 @@ void InsFilter<Scalar>::carry_forward(const Epoch& at, ins::StepLinearisation<Sc
   // prior came back along the uncorrected one, the path P was propagated on.
   lin.R0 = (Quat::from_rotation_vector(Vec3(dx.template segment<3>(ins::kAtt))) * at.x.q).body_to_nav();
   const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
-  P = ins::propagate_covariance(T, P, ins::ins_process_noise(lin, imu_noise()));
+  P = ins::propagate_covariance(T, P, ins::ins_process_noise_blocks(lin, imu_noise()));
   dx = T.dense() * dx;
 }
 

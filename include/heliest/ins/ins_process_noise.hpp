@@ -38,9 +38,45 @@ struct ImuNoise {
   Scalar sigma_ab = Scalar(0);  ///< accelerometer bias random walk, m/s^3/sqrt(Hz)
 };
 
-/// Eq. I14.
+/// Q_d's blocks that are not zero (eq. I14): for the attitude, velocity and position, those on and
+/// below the diagonal (row, column); for the biases, the navigation states' rows. The others are
+/// their transposes; the bias's own blocks are multiples of I.
 template <typename Scalar>
-Matrix15<Scalar> ins_process_noise(const StepLinearisation<Scalar>& s, const ImuNoise<Scalar>& n) {
+struct InsProcessNoise {
+  using Mat3 = Matrix3<Scalar>;
+  Mat3 tt, tg;              ///< the paper's eq. 19 (Q11, Q12)
+  Mat3 vt, vv, vg, va;      ///< velocity row
+  Mat3 pt, pv, pp, pg, pa;  ///< position row
+  Scalar gg = Scalar(0);    ///< Q_gg = gg I (sigma_w^2 dt)
+  Scalar aa = Scalar(0);    ///< Q_aa = aa I (sigma_ab^2 dt)
+
+  /// Q_d as a dense, symmetric matrix (tests, late updates' prior, the dense benchmark).
+  Matrix15<Scalar> dense() const {
+    Matrix15<Scalar> Q = Matrix15<Scalar>::Zero();
+    Q.template block<3, 3>(kAtt, kAtt) = tt;
+    Q.template block<3, 3>(kVel, kVel) = vv;
+    Q.template block<3, 3>(kPos, kPos) = pp;
+    Q.template block<3, 3>(kGyroBias, kGyroBias) = Mat3::Identity() * gg;
+    Q.template block<3, 3>(kAccelBias, kAccelBias) = Mat3::Identity() * aa;
+    const auto put = [&Q](int r, int c, const Mat3& m) {
+      Q.template block<3, 3>(r, c) = m;
+      Q.template block<3, 3>(c, r) = m.transpose();
+    };
+    put(kAtt, kGyroBias, tg);
+    put(kVel, kAtt, vt);
+    put(kPos, kAtt, pt);
+    put(kPos, kVel, pv);
+    put(kVel, kGyroBias, vg);
+    put(kPos, kGyroBias, pg);
+    put(kVel, kAccelBias, va);
+    put(kPos, kAccelBias, pa);
+    return Q;
+  }
+};
+
+/// Eq. I14, by blocks.
+template <typename Scalar>
+InsProcessNoise<Scalar> ins_process_noise_blocks(const StepLinearisation<Scalar>& s, const ImuNoise<Scalar>& n) {
   using Mat3 = Matrix3<Scalar>;
   const Scalar dt = s.dt, dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
   const Scalar r2 = n.sigma_r * n.sigma_r, w2 = n.sigma_w * n.sigma_w;
@@ -49,38 +85,28 @@ Matrix15<Scalar> ins_process_noise(const StepLinearisation<Scalar>& s, const Imu
   const Mat3 B = s.R0 * cross_matrix(s.f);
   const Mat3 BBt = B * B.transpose();
 
-  Matrix15<Scalar> Q = Matrix15<Scalar>::Zero();
+  InsProcessNoise<Scalar> Q;
   const Matrix6<Scalar> Qatt = attitude_process_noise(s.w, dt, n.sigma_r, n.sigma_w);
-  Q.template block<3, 3>(kAtt, kAtt) = Qatt.template topLeftCorner<3, 3>();
-  Q.template block<3, 3>(kAtt, kGyroBias) = Qatt.template topRightCorner<3, 3>();
-  Q.template block<3, 3>(kGyroBias, kAtt) = Qatt.template bottomLeftCorner<3, 3>();
-  Q.template block<3, 3>(kGyroBias, kGyroBias) = Qatt.template bottomRightCorner<3, 3>();
-
-  const Mat3 Qvv = I * (q2 * dt + a2 * dt3 / Scalar(3)) + BBt * (r2 * dt3 / Scalar(3) + w2 * dt5 / Scalar(20));
-  const Mat3 Qpv = I * (q2 * dt2 / Scalar(2) + a2 * dt4 / Scalar(8)) + BBt * (r2 * dt4 / Scalar(8) + w2 * dt5 * dt / Scalar(72));
-  const Mat3 Qpp = I * (q2 * dt3 / Scalar(3) + a2 * dt5 / Scalar(20)) + BBt * (r2 * dt5 / Scalar(20) + w2 * dt5 * dt2 / Scalar(252));
-  const Mat3 Qvt = -B * (r2 * dt2 / Scalar(2) + w2 * dt4 / Scalar(8));
-  const Mat3 Qpt = -B * (r2 * dt3 / Scalar(6) + w2 * dt5 / Scalar(30));
-  const Mat3 Qvg = B * (w2 * dt3 / Scalar(6));
-  const Mat3 Qpg = B * (w2 * dt4 / Scalar(24));
-  const Mat3 Qva = -s.R0 * (a2 * dt2 / Scalar(2));
-  const Mat3 Qpa = -s.R0 * (a2 * dt3 / Scalar(6));
-
-  Q.template block<3, 3>(kVel, kVel) = Qvv;
-  Q.template block<3, 3>(kPos, kPos) = Qpp;
-  Q.template block<3, 3>(kAccelBias, kAccelBias) = I * (a2 * dt);
-  const auto put = [&Q](int r, int c, const Mat3& m) {
-    Q.template block<3, 3>(r, c) = m;
-    Q.template block<3, 3>(c, r) = m.transpose();
-  };
-  put(kPos, kVel, Qpv);
-  put(kVel, kAtt, Qvt);
-  put(kPos, kAtt, Qpt);
-  put(kVel, kGyroBias, Qvg);
-  put(kPos, kGyroBias, Qpg);
-  put(kVel, kAccelBias, Qva);
-  put(kPos, kAccelBias, Qpa);
+  Q.tt = Qatt.template topLeftCorner<3, 3>();
+  Q.tg = Qatt.template topRightCorner<3, 3>();
+  Q.gg = w2 * dt;
+  Q.aa = a2 * dt;
+  Q.vv = I * (q2 * dt + a2 * dt3 / Scalar(3)) + BBt * (r2 * dt3 / Scalar(3) + w2 * dt5 / Scalar(20));
+  Q.pv = I * (q2 * dt2 / Scalar(2) + a2 * dt4 / Scalar(8)) + BBt * (r2 * dt4 / Scalar(8) + w2 * dt5 * dt / Scalar(72));
+  Q.pp = I * (q2 * dt3 / Scalar(3) + a2 * dt5 / Scalar(20)) + BBt * (r2 * dt5 / Scalar(20) + w2 * dt5 * dt2 / Scalar(252));
+  Q.vt = -B * (r2 * dt2 / Scalar(2) + w2 * dt4 / Scalar(8));
+  Q.pt = -B * (r2 * dt3 / Scalar(6) + w2 * dt5 / Scalar(30));
+  Q.vg = B * (w2 * dt3 / Scalar(6));
+  Q.pg = B * (w2 * dt4 / Scalar(24));
+  Q.va = -s.R0 * (a2 * dt2 / Scalar(2));
+  Q.pa = -s.R0 * (a2 * dt3 / Scalar(6));
   return Q;
+}
+
+/// Eq. I14 as a dense matrix.
+template <typename Scalar>
+Matrix15<Scalar> ins_process_noise(const StepLinearisation<Scalar>& s, const ImuNoise<Scalar>& n) {
+  return ins_process_noise_blocks(s, n).dense();
 }
 
 }  // namespace ins

@@ -1,6 +1,6 @@
 #pragma once
-// The coupled filter's error-state transition Phi(t_k, t_k-1) in closed form, and the covariance
-// propagation that uses its sparsity (docs/ins.md, eqs. I8-I13).
+// The coupled filter's error-state transition Phi(t_k, t_k-1) in closed form, by the blocks that the
+// covariance propagation uses (docs/ins.md, eqs. I8-I12).
 //
 // Continuous error dynamics (docs/ins.md, eq. I7), with R = C(q)^T (body to NED), w the bias-corrected
 // body rate (the gyros' own, inertial rate), f the bias-corrected specific force (body), W the Earth
@@ -26,17 +26,12 @@
 // tests/ins/test_ins_transition.cpp checks every entry against a product of matrix exponentials at the
 // IMU period and at ten times it.
 //
-// The covariance propagation P <- Phi P Phi^T + Q_d (I13) multiplies by the blocks above only: the
-// bias rows of Phi are the identity's, the attitude rows have two blocks, and G is diagonal. Its
-// products (and the filter's 15 x 15 ones) are Eigen's lazy, coefficient-based ones: the blocked
-// product kernels they would otherwise take cost a quarter of the filter's compile time and were no
-// faster at these sizes (bench_ins).
+// The covariance propagation with these blocks (eq. I13) is ins_covariance.hpp's.
 
 #include "heliest/attitude/transition.hpp"
 #include "heliest/ins/ins_types.hpp"
 #include "heliest/math/kernels.hpp"
 #include "heliest/math/skew.hpp"
-#include "heliest/math/spd_solve.hpp"
 #include "heliest/math/types.hpp"
 
 namespace heliest {
@@ -116,46 +111,6 @@ InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
   T.vp = s.gradient * dt;
   T.pp = Vector3<Scalar>::Ones() + s.gradient * (dt2 / Scalar(2));
   return T;
-}
-
-/// Eq. I13: Phi P Phi^T + Q, with Phi's zero and identity blocks skipped; symmetric on return.
-template <typename Scalar>
-Matrix15<Scalar> propagate_covariance(const InsTransition<Scalar>& T, const Matrix15<Scalar>& P,
-                                      const Matrix15<Scalar>& Q) {
-  using RowBlock = Eigen::Matrix<Scalar, 3, kStates>;
-  // M = Phi P, by rows of blocks.
-  Matrix15<Scalar> M;
-  const auto Pt = P.template middleRows<3>(kAtt);
-  const auto Pv = P.template middleRows<3>(kVel);
-  const auto Pp = P.template middleRows<3>(kPos);
-  const auto Pg = P.template middleRows<3>(kGyroBias);
-  const auto Pa = P.template middleRows<3>(kAccelBias);
-  M.template middleRows<3>(kAtt).noalias() = T.tt.lazyProduct(Pt) + T.tg.lazyProduct(Pg);
-  RowBlock mv = T.vt.lazyProduct(Pt) + T.vv.lazyProduct(Pv) + T.vg.lazyProduct(Pg) + T.va.lazyProduct(Pa);
-  mv.noalias() += T.vp.asDiagonal() * Pp;
-  M.template middleRows<3>(kVel) = mv;
-  RowBlock mp = T.pt.lazyProduct(Pt) + T.pv.lazyProduct(Pv) + T.pg.lazyProduct(Pg) + T.pa.lazyProduct(Pa);
-  mp.noalias() += T.pp.asDiagonal() * Pp;
-  M.template middleRows<3>(kPos) = mp;
-  M.template bottomRows<6>() = P.template bottomRows<6>();
-  // N = M Phi^T = (Phi M^T)^T, by columns of blocks.
-  using ColBlock = Eigen::Matrix<Scalar, kStates, 3>;
-  const auto Mt = M.template middleCols<3>(kAtt);
-  const auto Mv = M.template middleCols<3>(kVel);
-  const auto Mp = M.template middleCols<3>(kPos);
-  const auto Mg = M.template middleCols<3>(kGyroBias);
-  const auto Ma = M.template middleCols<3>(kAccelBias);
-  Matrix15<Scalar> N;
-  N.template middleCols<3>(kAtt).noalias() = Mt.lazyProduct(T.tt.transpose()) + Mg.lazyProduct(T.tg.transpose());
-  ColBlock nv = Mt.lazyProduct(T.vt.transpose()) + Mv.lazyProduct(T.vv.transpose()) + Mg.lazyProduct(T.vg.transpose()) + Ma.lazyProduct(T.va.transpose());
-  nv.noalias() += Mp * T.vp.asDiagonal();
-  N.template middleCols<3>(kVel) = nv;
-  ColBlock np = Mt.lazyProduct(T.pt.transpose()) + Mv.lazyProduct(T.pv.transpose()) + Mg.lazyProduct(T.pg.transpose()) + Ma.lazyProduct(T.pa.transpose());
-  np.noalias() += Mp * T.pp.asDiagonal();
-  N.template middleCols<3>(kPos) = np;
-  N.template rightCols<6>() = M.template rightCols<6>();
-  N += Q;
-  return symmetric_part(N);
 }
 
 }  // namespace ins
