@@ -68,30 +68,34 @@ heliest::ins::ImuNoise<S> imu_noise() {
   return n;
 }
 
-// The step's parts. The rate varies a little from call to call, as in Step.
-template <typename S>
-void Transition(benchmark::State& state) {
+// The step's parts, the rate varying a little from call to call as in Step. Phi and Q_d each with
+// their rotation series (the step computes it once for both).
+template <typename S, typename Body>
+void with_varying_rate(benchmark::State& state, Body body) {
   auto s = linearisation<S>();
   int i = 0;
   for (auto _ : state) {
     ++i;
     s.w.x() = S(0.1) + S(1e-4) * S(i & 15);
-    auto T = heliest::ins::ins_transition(s);
-    benchmark::DoNotOptimize(T);
+    body(s);
   }
 }
 
 template <typename S>
+void Transition(benchmark::State& state) {
+  with_varying_rate<S>(state, [](const heliest::ins::StepLinearisation<S>& s) {
+    auto T = heliest::ins::ins_transition(s);
+    benchmark::DoNotOptimize(T);
+  });
+}
+
+template <typename S>
 void ProcessNoise(benchmark::State& state) {
-  auto s = linearisation<S>();
   const auto n = imu_noise<S>();
-  int i = 0;
-  for (auto _ : state) {
-    ++i;
-    s.w.x() = S(0.1) + S(1e-4) * S(i & 15);
+  with_varying_rate<S>(state, [&n](const heliest::ins::StepLinearisation<S>& s) {
     auto Q = heliest::ins::ins_process_noise_blocks(s, n);
     benchmark::DoNotOptimize(Q);
-  }
+  });
 }
 
 template <typename S>

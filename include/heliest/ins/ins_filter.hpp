@@ -294,8 +294,9 @@ Status InsFilter<Scalar>::propagate(const Vec3& delta_theta, const Vec3& delta_v
   lin.earth_rate = config_.nav.earth_rate();
   lin.gradient = config_.nav.gravity_gradient(x_.p);
   lin.dt = dt;
-  const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
-  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise_blocks(lin, imu_noise()));  // eq. I13
+  const ins::RotationSeries<Scalar> rotation(lin.w, dt);
+  const ins::InsTransition<Scalar> T = ins::ins_transition(lin, rotation);
+  P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise_blocks(lin, imu_noise(), rotation));  // eq. I13
   ins::propagate_nominal(x_, s, config_.nav);                                  // eqs. 10, I5, I6
   prev_dtheta_ = s.dtheta;
   prev_dv_ = s.dv;
@@ -371,8 +372,9 @@ void InsFilter<Scalar>::carry_forward(const Epoch& at, ins::StepLinearisation<Sc
   // Forward from the corrected attitude, as the steps after an on-time update would have gone: the
   // prior came back along the uncorrected one, the path P was propagated on.
   lin.R0 = (Quat::from_rotation_vector(Vec3(dx.template segment<3>(ins::kAtt))) * at.x.q).body_to_nav();
-  const ins::InsTransition<Scalar> T = ins::ins_transition(lin);
-  P = ins::propagate_covariance(T, P, ins::ins_process_noise_blocks(lin, imu_noise()));
+  const ins::RotationSeries<Scalar> rotation(lin.w, lin.dt);
+  const ins::InsTransition<Scalar> T = ins::ins_transition(lin, rotation);
+  P = ins::propagate_covariance(T, P, ins::ins_process_noise_blocks(lin, imu_noise(), rotation));
   dx = T.dense() * dx;
 }
 

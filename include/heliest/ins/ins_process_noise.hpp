@@ -21,7 +21,6 @@
 // The terms below the attitude block hold R at R0 over the step and leave out Coriolis and the gravity
 // gradient: each is exact to a relative O(|w| dt) (and O(|W| dt), O(|G| dt^2)).
 
-#include "heliest/attitude/process_noise.hpp"
 #include "heliest/ins/ins_transition.hpp"
 #include "heliest/ins/ins_types.hpp"
 #include "heliest/math/skew.hpp"
@@ -74,9 +73,10 @@ struct InsProcessNoise {
   }
 };
 
-/// Eq. I14, by blocks.
+/// Eq. I14, by blocks, with the step's rotation series r (of s.w over s.dt).
 template <typename Scalar>
-InsProcessNoise<Scalar> ins_process_noise_blocks(const StepLinearisation<Scalar>& s, const ImuNoise<Scalar>& n) {
+InsProcessNoise<Scalar> ins_process_noise_blocks(const StepLinearisation<Scalar>& s, const ImuNoise<Scalar>& n,
+                                                 const RotationSeries<Scalar>& r) {
   using Mat3 = Matrix3<Scalar>;
   const Scalar dt = s.dt, dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt, dt5 = dt4 * dt;
   const Scalar r2 = n.sigma_r * n.sigma_r, w2 = n.sigma_w * n.sigma_w;
@@ -86,9 +86,10 @@ InsProcessNoise<Scalar> ins_process_noise_blocks(const StepLinearisation<Scalar>
   const Mat3 BBt = B * B.transpose();
 
   InsProcessNoise<Scalar> Q;
-  const Matrix6<Scalar> Qatt = attitude_process_noise(s.w, dt, n.sigma_r, n.sigma_w);
-  Q.tt = Qatt.template topLeftCorner<3, 3>();
-  Q.tg = Qatt.template topRightCorner<3, 3>();
+  // The paper's eq. 19 (attitude/process_noise.hpp): Q11 = sigma_r^2 dt I + sigma_w^2 (I dt^3/3 +
+  // A^2 dt^5 f5), Q12 = -sigma_w^2 Psi2.
+  Q.tt = I * (r2 * dt + w2 * dt3 / Scalar(3)) + r.A2 * (w2 * dt5 * r.f5);
+  Q.tg = r.Psi2() * -w2;
   Q.gg = w2 * dt;
   Q.aa = a2 * dt;
   Q.vv = I * (q2 * dt + a2 * dt3 / Scalar(3)) + BBt * (r2 * dt3 / Scalar(3) + w2 * dt5 / Scalar(20));
@@ -101,6 +102,12 @@ InsProcessNoise<Scalar> ins_process_noise_blocks(const StepLinearisation<Scalar>
   Q.va = -s.R0 * (a2 * dt2 / Scalar(2));
   Q.pa = -s.R0 * (a2 * dt3 / Scalar(6));
   return Q;
+}
+
+/// Eq. I14, by blocks.
+template <typename Scalar>
+InsProcessNoise<Scalar> ins_process_noise_blocks(const StepLinearisation<Scalar>& s, const ImuNoise<Scalar>& n) {
+  return ins_process_noise_blocks(s, n, RotationSeries<Scalar>(s.w, s.dt));
 }
 
 /// Eq. I14 as a dense matrix.

@@ -28,7 +28,6 @@
 //
 // The covariance propagation with these blocks (eq. I13) is ins_covariance.hpp's.
 
-#include "heliest/attitude/transition.hpp"
 #include "heliest/ins/ins_types.hpp"
 #include "heliest/math/kernels.hpp"
 #include "heliest/math/skew.hpp"
@@ -37,15 +36,30 @@
 namespace heliest {
 namespace ins {
 
-/// Psi2 = int_0^dt Psi(tau) dtau (eq. I8).
+/// What Theta and Psi (the paper's eq. 20), Psi2 = int_0^dt Psi(tau) dtau (eq. I8) and Q_d's attitude
+/// blocks (the paper's eq. 19) share, computed once a step: A = [[w]], A^2 and the kernels f1..f5 of
+/// theta = |w| dt.
 template <typename Scalar>
-Matrix3<Scalar> attitude_Psi2(const Vector3<Scalar>& w, Scalar dt) {
-  const Matrix3<Scalar> A = skew(w);
-  const Scalar t = w.norm() * dt;
-  const Scalar dt2 = dt * dt;
-  return Matrix3<Scalar>::Identity() * (dt2 / Scalar(2)) + A * (dt2 * dt * kernels::f3(t)) +
-         A * A * (dt2 * dt2 * kernels::f4(t));
-}
+struct RotationSeries {
+  using Mat3 = Matrix3<Scalar>;
+  Mat3 A, A2;
+  Scalar dt, f1, f2, f3, f4, f5;
+
+  RotationSeries(const Vector3<Scalar>& w, Scalar step) : A(skew(w)), A2(A * A), dt(step) {
+    const Scalar t = w.norm() * dt;
+    f1 = kernels::f1(t);
+    f2 = kernels::f2(t);
+    f3 = kernels::f3(t);
+    f4 = kernels::f4(t);
+    f5 = kernels::f5(t);
+  }
+  Mat3 Theta() const { return Mat3::Identity() + A * (dt * f1) + A2 * (dt * dt * f2); }
+  Mat3 Psi() const { return Mat3::Identity() * dt + A * (dt * dt * f2) + A2 * (dt * dt * dt * f3); }
+  Mat3 Psi2() const {
+    const Scalar dt2 = dt * dt;
+    return Mat3::Identity() * (dt2 / Scalar(2)) + A * (dt2 * dt * f3) + A2 * (dt2 * dt2 * f4);
+  }
+};
 
 /// The step's inputs to Phi and Q_d.
 template <typename Scalar>
@@ -86,18 +100,18 @@ struct InsTransition {
   }
 };
 
-/// Eqs. I8-I12.
+/// Eqs. I8-I12, with the step's rotation series r (of s.w over s.dt).
 template <typename Scalar>
-InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
+InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s, const RotationSeries<Scalar>& r) {
   using Mat3 = Matrix3<Scalar>;
   const Scalar dt = s.dt, dt2 = dt * dt, dt3 = dt2 * dt;
   const Mat3 I = Mat3::Identity();
-  const Mat3 Psi = attitude_Psi(s.w, dt);
-  const Mat3 Psi2 = attitude_Psi2(s.w, dt);
+  const Mat3 Psi = r.Psi();
+  const Mat3 Psi2 = r.Psi2();
   const Mat3 F = cross_matrix(s.f), Wb = cross_matrix(s.w), We = cross_matrix(s.earth_rate);
   const Mat3 bias_series = Wb * F - F * Wb / Scalar(2);
   InsTransition<Scalar> T;
-  T.tt = attitude_Theta(s.w, dt);
+  T.tt = r.Theta();
   T.tg = -Psi;
   T.vt = -s.R0 * cross_matrix(Vector3<Scalar>(Psi.transpose() * s.f));
   T.pt = -s.R0 * cross_matrix(Vector3<Scalar>(Psi2.transpose() * s.f));
@@ -111,6 +125,12 @@ InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
   T.vp = s.gradient * dt;
   T.pp = Vector3<Scalar>::Ones() + s.gradient * (dt2 / Scalar(2));
   return T;
+}
+
+/// Eqs. I8-I12.
+template <typename Scalar>
+InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
+  return ins_transition(s, RotationSeries<Scalar>(s.w, s.dt));
 }
 
 }  // namespace ins
