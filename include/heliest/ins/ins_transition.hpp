@@ -1,6 +1,6 @@
 #pragma once
-// The coupled filter's error-state transition Phi(t_k, t_k-1) in closed form, and the covariance
-// propagation that uses its sparsity (docs/ins.md, eqs. I8-I13).
+// The coupled filter's error-state transition Phi(t_k, t_k-1) in closed form, by the blocks that the
+// covariance propagation uses (docs/ins.md, eqs. I8-I12).
 //
 // Continuous error dynamics (docs/ins.md, eq. I7), with R = C(q)^T (body to NED), w the bias-corrected
 // body rate (the gyros' own, inertial rate), f the bias-corrected specific force (body), W the Earth
@@ -26,31 +26,40 @@
 // tests/ins/test_ins_transition.cpp checks every entry against a product of matrix exponentials at the
 // IMU period and at ten times it.
 //
-// The covariance propagation P <- Phi P Phi^T + Q_d (I13) multiplies by the blocks above only: the
-// bias rows of Phi are the identity's, the attitude rows have two blocks, and G is diagonal. Its
-// products (and the filter's 15 x 15 ones) are Eigen's lazy, coefficient-based ones: the blocked
-// product kernels they would otherwise take cost a quarter of the filter's compile time and were no
-// faster at these sizes (bench_ins).
+// The covariance propagation with these blocks (eq. I13) is ins_covariance.hpp's.
 
-#include "heliest/attitude/transition.hpp"
 #include "heliest/ins/ins_types.hpp"
 #include "heliest/math/kernels.hpp"
 #include "heliest/math/skew.hpp"
-#include "heliest/math/spd_solve.hpp"
 #include "heliest/math/types.hpp"
 
 namespace heliest {
 namespace ins {
 
-/// Psi2 = int_0^dt Psi(tau) dtau (eq. I8).
+/// What Theta and Psi (the paper's eq. 20), Psi2 = int_0^dt Psi(tau) dtau (eq. I8) and Q_d's attitude
+/// blocks (the paper's eq. 19) share, computed once a step: A = [[w]], A^2 and the kernels f1..f5 of
+/// theta = |w| dt.
 template <typename Scalar>
-Matrix3<Scalar> attitude_Psi2(const Vector3<Scalar>& w, Scalar dt) {
-  const Matrix3<Scalar> A = skew(w);
-  const Scalar t = w.norm() * dt;
-  const Scalar dt2 = dt * dt;
-  return Matrix3<Scalar>::Identity() * (dt2 / Scalar(2)) + A * (dt2 * dt * kernels::f3(t)) +
-         A * A * (dt2 * dt2 * kernels::f4(t));
-}
+struct RotationSeries {
+  using Mat3 = Matrix3<Scalar>;
+  Mat3 A, A2;
+  Scalar dt, f1, f2, f3, f4, f5;
+
+  RotationSeries(const Vector3<Scalar>& w, Scalar step) : A(skew(w)), A2(A * A), dt(step) {
+    const Scalar t = w.norm() * dt;
+    f1 = kernels::f1(t);
+    f2 = kernels::f2(t);
+    f3 = kernels::f3(t);
+    f4 = kernels::f4(t);
+    f5 = kernels::f5(t);
+  }
+  Mat3 Theta() const { return Mat3::Identity() + A * (dt * f1) + A2 * (dt * dt * f2); }
+  Mat3 Psi() const { return Mat3::Identity() * dt + A * (dt * dt * f2) + A2 * (dt * dt * dt * f3); }
+  Mat3 Psi2() const {
+    const Scalar dt2 = dt * dt;
+    return Mat3::Identity() * (dt2 / Scalar(2)) + A * (dt2 * dt * f3) + A2 * (dt2 * dt2 * f4);
+  }
+};
 
 /// The step's inputs to Phi and Q_d.
 template <typename Scalar>
@@ -91,18 +100,18 @@ struct InsTransition {
   }
 };
 
-/// Eqs. I8-I12.
+/// Eqs. I8-I12, with the step's rotation series r (of s.w over s.dt).
 template <typename Scalar>
-InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
+InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s, const RotationSeries<Scalar>& r) {
   using Mat3 = Matrix3<Scalar>;
   const Scalar dt = s.dt, dt2 = dt * dt, dt3 = dt2 * dt;
   const Mat3 I = Mat3::Identity();
-  const Mat3 Psi = attitude_Psi(s.w, dt);
-  const Mat3 Psi2 = attitude_Psi2(s.w, dt);
+  const Mat3 Psi = r.Psi();
+  const Mat3 Psi2 = r.Psi2();
   const Mat3 F = cross_matrix(s.f), Wb = cross_matrix(s.w), We = cross_matrix(s.earth_rate);
   const Mat3 bias_series = Wb * F - F * Wb / Scalar(2);
   InsTransition<Scalar> T;
-  T.tt = attitude_Theta(s.w, dt);
+  T.tt = r.Theta();
   T.tg = -Psi;
   T.vt = -s.R0 * cross_matrix(Vector3<Scalar>(Psi.transpose() * s.f));
   T.pt = -s.R0 * cross_matrix(Vector3<Scalar>(Psi2.transpose() * s.f));
@@ -118,44 +127,10 @@ InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
   return T;
 }
 
-/// Eq. I13: Phi P Phi^T + Q, with Phi's zero and identity blocks skipped; symmetric on return.
+/// Eqs. I8-I12.
 template <typename Scalar>
-Matrix15<Scalar> propagate_covariance(const InsTransition<Scalar>& T, const Matrix15<Scalar>& P,
-                                      const Matrix15<Scalar>& Q) {
-  using RowBlock = Eigen::Matrix<Scalar, 3, kStates>;
-  // M = Phi P, by rows of blocks.
-  Matrix15<Scalar> M;
-  const auto Pt = P.template middleRows<3>(kAtt);
-  const auto Pv = P.template middleRows<3>(kVel);
-  const auto Pp = P.template middleRows<3>(kPos);
-  const auto Pg = P.template middleRows<3>(kGyroBias);
-  const auto Pa = P.template middleRows<3>(kAccelBias);
-  M.template middleRows<3>(kAtt).noalias() = T.tt.lazyProduct(Pt) + T.tg.lazyProduct(Pg);
-  RowBlock mv = T.vt.lazyProduct(Pt) + T.vv.lazyProduct(Pv) + T.vg.lazyProduct(Pg) + T.va.lazyProduct(Pa);
-  mv.noalias() += T.vp.asDiagonal() * Pp;
-  M.template middleRows<3>(kVel) = mv;
-  RowBlock mp = T.pt.lazyProduct(Pt) + T.pv.lazyProduct(Pv) + T.pg.lazyProduct(Pg) + T.pa.lazyProduct(Pa);
-  mp.noalias() += T.pp.asDiagonal() * Pp;
-  M.template middleRows<3>(kPos) = mp;
-  M.template bottomRows<6>() = P.template bottomRows<6>();
-  // N = M Phi^T = (Phi M^T)^T, by columns of blocks.
-  using ColBlock = Eigen::Matrix<Scalar, kStates, 3>;
-  const auto Mt = M.template middleCols<3>(kAtt);
-  const auto Mv = M.template middleCols<3>(kVel);
-  const auto Mp = M.template middleCols<3>(kPos);
-  const auto Mg = M.template middleCols<3>(kGyroBias);
-  const auto Ma = M.template middleCols<3>(kAccelBias);
-  Matrix15<Scalar> N;
-  N.template middleCols<3>(kAtt).noalias() = Mt.lazyProduct(T.tt.transpose()) + Mg.lazyProduct(T.tg.transpose());
-  ColBlock nv = Mt.lazyProduct(T.vt.transpose()) + Mv.lazyProduct(T.vv.transpose()) + Mg.lazyProduct(T.vg.transpose()) + Ma.lazyProduct(T.va.transpose());
-  nv.noalias() += Mp * T.vp.asDiagonal();
-  N.template middleCols<3>(kVel) = nv;
-  ColBlock np = Mt.lazyProduct(T.pt.transpose()) + Mv.lazyProduct(T.pv.transpose()) + Mg.lazyProduct(T.pg.transpose()) + Ma.lazyProduct(T.pa.transpose());
-  np.noalias() += Mp * T.pp.asDiagonal();
-  N.template middleCols<3>(kPos) = np;
-  N.template rightCols<6>() = M.template rightCols<6>();
-  N += Q;
-  return symmetric_part(N);
+InsTransition<Scalar> ins_transition(const StepLinearisation<Scalar>& s) {
+  return ins_transition(s, RotationSeries<Scalar>(s.w, s.dt));
 }
 
 }  // namespace ins
