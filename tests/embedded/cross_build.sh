@@ -9,58 +9,18 @@
 # Exit 77 (ctest skip) when the ARM toolchain is missing and CI is not set; in CI that is a failure.
 set -euo pipefail
 src=$1 inc=$2 eigen=$3 out=$4
-cxx=arm-none-eabi-g++ size=arm-none-eabi-size
-
-missing=""
-command -v "$cxx" >/dev/null || missing="gcc-arm-none-eabi (no $cxx)"
-if [[ -z "$missing" ]] && ! echo '#include <cmath>' | "$cxx" -x c++ -fsyntax-only - 2>/dev/null; then
-  missing="libstdc++-arm-none-eabi-newlib (no C++ headers for $cxx)"
-fi
-if [[ -n "$missing" ]]; then
-  if [[ -n "${CI:-}" ]]; then
-    echo "embedded: FAIL: ARM toolchain missing in CI: $missing (tools/deps/embedded.txt lists it)" >&2
-    exit 1
-  fi
-  echo "embedded: SKIP: ARM toolchain missing: $missing; install with tools/setup test" >&2
-  exit 77
-fi
+source "$src/toolchain.sh"
 
 mkdir -p "$out"
-# Strict ISO C++17: the library uses no extension (no M_PI).
-cpu=(-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb)
-# Link-time optimisation, as firmware is built: with the raw-vector updates and the recovery of
-# issue 13 the Estimator's text was 71.6 KiB without it, 63.0 KiB with it (one partition, so that the
-# stack usage comes out as one file). Issue 13's second half took it to 67.9 KiB: rest detection is
-# compiled out (HELIEST_NO_REST_DETECTION, 2.4 KiB; this firmware's loop, the paper's sensors in
-# flight, never enables it) and -fno-math-errno (no errno on this target): 65 300 B. The tilt
-# low-pass (HELIEST_NO_TILT_LOWPASS, 1.4 KiB and 80 B of RAM; for raw accelerometers, not the
-# paper's inclinometers) likewise.
-# Issue 14 (the coupled mode in the firmware, chosen at init): Eigen's fixed-size loops are not
-# unrolled (EIGEN_UNROLLING_LIMIT=0: 19.7 KiB of the coupled build's 113 KiB) and its fixed-size
-# products stay coefficient-based (no GEMM kernels for the 15 x 15 ones); float means float
-# (-Wdouble-promotion is an error, no software double is linked; the check below); the raw vector
-# sensors are compiled out (HELIEST_NO_VECTOR_SENSORS, 9.2 KiB: this firmware has the paper's
-# inclinometers and compass); trig.cpp replaces newlib's sinf, cosf, tanf and asinf, startup.cpp
-# its errno. Coupled mode in: 113 032 B of text, with the heap linked, before; 65 176 B after. The
-# coupled mode's alignment in flight (HELIEST_NO_FLIGHT_ALIGNMENT: 6.5 KiB of text and 96 B of RAM)
-# is compiled out: the firmware's coupled filter starts at the first fix from the attitude filter.
-flags=("${cpu[@]}" -Os -flto -fno-math-errno -std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections
-       -fdata-sections -DNDEBUG -DHELIEST_NO_REST_DETECTION -DHELIEST_NO_TILT_LOWPASS -DHELIEST_NO_VECTOR_SENSORS -DHELIEST_NO_FLIGHT_ALIGNMENT -DEIGEN_UNROLLING_LIMIT=0
-       -DEIGEN_GEMM_TO_COEFFBASED_THRESHOLD=1000 -Wall -Wextra -Wpedantic -Werror -Wdouble-promotion
-       -I"$src" -I"$inc" -isystem "$eigen")
-nm=arm-none-eabi-nm
 
 # build DIR [FLAGS...]: compiles and links DIR/firmware.elf, prints its sections and sizes, sets
 # text, ram (data + bss) and bss; exits on a compile error, a heap or a software double.
 build() {
   local dir=$1
   shift
-  mkdir -p "$dir"
-  for tu in firmware startup trig; do
-    "$cxx" "${flags[@]}" "$@" -c "$src/$tu.cpp" -o "$dir/$tu.o" 2> "$dir/$tu.warnings" || { cat "$dir/$tu.warnings" >&2; exit 1; }
-  done
-  "$cxx" "${cpu[@]}" -Os -flto -fno-math-errno -flto-partition=one -fstack-usage -nostartfiles --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections \
-    -Wl,-T,"$src/cortex_m4f.ld" -Wl,-Map,"$dir/firmware.map" "$dir/firmware.o" "$dir/startup.o" "$dir/trig.o" -lm \
+  compile "$dir" firmware startup size_loop trig -- "$@"
+  "$cxx" "${ldflags[@]}" -fstack-usage --specs=nano.specs --specs=nosys.specs \
+    -Wl,-T,"$src/cortex_m4f.ld" -Wl,-Map,"$dir/firmware.map" "$dir"/{firmware,startup,size_loop,trig}.o -lm \
     -o "$dir/firmware.elf"
   "$size" -A "$dir/firmware.elf" | grep -vE '^\.(debug|comment|ARM\.attributes)' || true
   local data
