@@ -48,7 +48,7 @@ class EstimatorBackend {
     if (in.has_compass) estimator_.push(heliest::CompassSample<float>{t, in.yaw});
     if (in.has_gps) {
       heliest::GpsSample<float> gps;
-      gps.time_us = t;
+      gps.time_us = in.gps_time_us != 0 ? static_cast<heliest::TimeUs>(in.gps_time_us) : t;
       gps.position = Vec3(in.gps_ned[0], in.gps_ned[1], in.gps_ned[2]);
       if (in.has_gps_velocity) {
         gps.velocity = Vec3(in.gps_velocity_ned[0], in.gps_velocity_ned[1], in.gps_velocity_ned[2]);

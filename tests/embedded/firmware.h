@@ -18,6 +18,9 @@ typedef struct {
   uint8_t has_inclinometers, has_compass, has_gps;
   float roll, pitch;        /* rad */
   float yaw;                /* rad */
+  /* The fix's time of validity, with has_gps: a receiver's fix arrives late, up to the estimator's
+   * max_latency_us (300 ms) after it, and is fused at that time; 0 = time_us (a fix on time). */
+  uint64_t gps_time_us;
   float gps_ned[3];         /* m, local NED about the origin */
   /* The fix's velocity, with has_gps: fused by either mode (the coupled one needs it to observe its
    * attitude and biases well); 0 = the fix has none. */

@@ -27,6 +27,7 @@ extern "C" void firmware_main() {
       in.gps_velocity_ned[i] = sample.gps_velocity_ned[i];
     }
     in.gps_velocity_sigma = sample.gps_velocity_sigma;
+    in.gps_time_us = sample.gps_time_us;
     in.dt = sample.dt;
     in.roll = sample.roll;
     in.pitch = sample.pitch;
