@@ -9,3 +9,14 @@ add_test(NAME embedded_cortex_m4f_size
     ${CMAKE_CURRENT_BINARY_DIR}/cortex-m4f)
 set_tests_properties(embedded_cortex_m4f_size PROPERTIES LABELS embedded SKIP_RETURN_CODE 77 TIMEOUT 900
   COST 120)
+
+# Instructions per step under QEMU (issue 15 part 3): a second image of the same firmware for the
+# mps2-an386 board, run under qemu-system-arm -icount; fails when its calibration counts wrong, when
+# an estimate is off the recorded hover's truth, or above the budgets in icount_run.sh. Skips (77)
+# only without the toolchain or qemu outside CI.
+add_test(NAME embedded_cortex_m4f_instructions
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/icount_run.sh
+    ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include ${_heliest_eigen_include}
+    ${CMAKE_CURRENT_BINARY_DIR}/mps2-an386)
+set_tests_properties(embedded_cortex_m4f_instructions PROPERTIES LABELS embedded SKIP_RETURN_CODE 77 TIMEOUT 900
+  COST 100)
