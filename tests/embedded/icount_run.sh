@@ -66,7 +66,8 @@ awk -v limits="$out/limits.txt" '
     ++loops
     if (value("systick") + 0 != value("expected") + 0 || value("dual") + 0 != value("dual_expected") + 0)
       problem("calibration: a loop of " value("expected") " instructions counted " value("systick") \
-              " (SysTick), " value("dual") " of " value("dual_expected") " (dual timer): is qemu run with -icount shift=7?")
+              " (SysTick), " value("dual") " of " value("dual_expected") " (dual timer): not qemu -icount shift=7, " \
+              "or the loop changed")
   }
   $2 ~ /^filter=/ {
     f = value("filter"); seen[f] = 1; mean[f] = value("mean"); worst[f] = value("worst"); wkind[f] = value("worst_kind")
