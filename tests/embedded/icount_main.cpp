@@ -11,8 +11,9 @@
 // an interval of n instructions reads T ticks with |T - 3.2 n| < 1, and n = round(T / 3.2) exactly.
 // The calibration proves it on loops of known length (2 n + 2 instructions), the printed figures'
 // oracle. SysTick is 24 bits wide: an interval is right modulo 2^24 ticks (5.2 million
-// instructions, 50 times a coupled step); the 32-bit CMSDK dual timer at the same clock times each
-// whole run, and the run fails if the steps' sum strays from it (a step that wrapped twice would).
+// instructions, 16 times the coupled mode's worst step); the 32-bit CMSDK dual timer at the same
+// clock is read around SysTick's two reads, and a step where the two disagree (one that SysTick
+// aliased) fails the run. The same timer gives each run's total, the inputs' making included.
 
 #include <cstdint>
 #include <cstdio>
