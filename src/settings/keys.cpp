@@ -138,7 +138,11 @@ std::vector<Key> make_keys() {
       {"estimator", "attitude_nis_window", Part::estimator, U16(estimator.attitude_nis_window), "1", "0 .. 64",
        "divergence monitor: fused samples in the moving average"},
       {"estimator", "check_integrity", Part::estimator, BOOL(estimator.check_integrity), "", "true or false",
-       "after every step check the quaternion norm and both covariances, and repair what fails"},
+       "after every step check the quaternion norm and the covariances, and repair what fails"},
+      {"estimator", "integrity_full_check_steps", Part::estimator, U32(estimator.integrity_full_check_steps), "1",
+       "1 .. 4294967295",
+       "the integrity check's Cholesky factor: after a step that fused a measurement and every this many steps "
+       "(the other steps: finite, symmetric, positive diagonal, correlations inside [-1, 1])"},
       {"estimator", "magnetic_declination", Part::estimator, REAL(estimator.magnetic_declination), "rad",
        "-pi .. pi", "magnetic declination, east positive: true heading = magnetic heading + declination", d,
        "deg"},

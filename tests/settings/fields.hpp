@@ -78,6 +78,7 @@ inline const std::vector<Field>& fields() {
       F("estimator", "attitude_nis_limit", real, estimator.attitude_nis_limit),
       F("estimator", "attitude_nis_window", u16, estimator.attitude_nis_window),
       F("estimator", "check_integrity", boolean, estimator.check_integrity),
+      F("estimator", "integrity_full_check_steps", u32, estimator.integrity_full_check_steps),
       F("estimator", "magnetic_declination", real, estimator.magnetic_declination),
       F("estimator", "magnetic_reference_ned", vec3, estimator.magnetic_reference_ned),
       F("estimator", "magnetic_model", string, magnetic.magnetic_model),

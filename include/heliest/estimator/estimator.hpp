@@ -215,7 +215,7 @@ class Estimator {
   /// After an IMU gap too long to bridge: align again; in flight, carry the velocity (alignment.hpp).
   void reinitialise();
 
-  void check_integrity();
+  void check_integrity(CovarianceCheck depth);
 
   // ---- the coupled mode (estimator_coupled.hpp; stubs where HELIEST_NO_COUPLED compiles it out)
 
@@ -254,7 +254,7 @@ class Estimator {
   /// start's covariance, its heading unobserved unless aligned.
   void reopen_coupled(bool translation_too);
   /// The coupled filter's integrity (integrity_guard.hpp); false when it was lost.
-  bool guard_coupled();
+  bool guard_coupled(CovarianceCheck depth);
   /// The coupled filter's state into the Estimate.
   void publish_coupled();
 

@@ -181,9 +181,12 @@ struct EstimatorConfig {
   /// reference dip.
   Scalar recovery_field_tolerance = Scalar(0.05);
   Scalar recovery_dip_tolerance = Scalar(3.0 * deg);
-  /// After every step check the quaternion's norm and both P (symmetric, positive diagonal,
-  /// Cholesky of the 6x6) and repair what fails (integrity.hpp).
+  /// After every step check the quaternion's norm and each filter's P and repair what fails
+  /// (integrity.hpp): the quick check (finite, symmetric, positive diagonal, correlations inside
+  /// [-1, 1]) every step; the full one (and its Cholesky factor) after a step that fused a
+  /// measurement and every integrity_full_check_steps-th step.
   bool check_integrity = true;
+  std::uint32_t integrity_full_check_steps = 10;
 };
 
 /// The coupled filter's settings: its own (c.coupled) and those it shares with the decoupled filters
@@ -219,7 +222,7 @@ template <typename Scalar>
 constexpr Status validate(const EstimatorConfig<Scalar>& c) {
   const auto pos = [](Scalar x) { return x > Scalar(0) && x < std::numeric_limits<Scalar>::infinity(); };
   const bool ok = c.imu_period_us > 0 && c.attitude_sensor_period_us > 0 && c.gps_period_us > 0 &&
-                  c.max_latency_us >= 0 && c.max_imu_gap_us > 0 && c.timeout_periods > 0 &&
+                  c.max_latency_us >= 0 && c.max_imu_gap_us > 0 && c.timeout_periods > 0 && c.integrity_full_check_steps > 0 &&
                   pos(c.gyro_range_per_axis) && pos(c.accelerometer_range_per_axis) &&
                   c.attitude_nis_limit == c.attitude_nis_limit &&  // not NaN
                   c.attitude_nis_window <= 64 && c.inclinometer_health.recover_after > 0 &&

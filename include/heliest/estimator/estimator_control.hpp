@@ -35,8 +35,11 @@ const Estimate<Scalar>& Estimator<Scalar, I, A, H>::step(TimeUs now) {
   while (inputs_.imu().pop(s)) process_imu(s);
   // Aligning, every queued sample is due (they are what aligns the attitude).
   const auto next = [&] { return inputs_.next_due(imu_.last_us(), mode_ == EstimatorMode::waiting_for_attitude); };
-  for (Queue k = next(); k != Queue::none; k = next()) fuse(k);
-  if (config_.check_integrity) check_integrity();
+  bool fused = false;
+  for (Queue k = next(); k != Queue::none; k = next()) fuse(k), fused = true;
+  if (config_.check_integrity)
+    check_integrity(fused || estimate_.steps % config_.integrity_full_check_steps == 0 ? CovarianceCheck::full
+                                                                                       : CovarianceCheck::quick);
   publish(now);
   return estimate_;
 }
@@ -199,14 +202,14 @@ void Estimator<Scalar, I, A, H>::reinitialise() {
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-void Estimator<Scalar, I, A, H>::check_integrity() {
+void Estimator<Scalar, I, A, H>::check_integrity(CovarianceCheck depth) {
   const auto guard = [&](auto& filter) {
-    const Integrity i = guard_integrity(filter);
+    const Integrity i = guard_integrity(filter, depth);
     if (i == Integrity::repaired) ++estimate_.covariance_repairs, latch(flag_covariance_repaired);
     if (i == Integrity::lost) reinitialise();
     return i != Integrity::lost;
   };
-  if (coupled_navigating()) return (void)guard_coupled();
+  if (coupled_navigating()) return (void)guard_coupled(depth);
   if (guard(attitude_)) guard(translation_);
 }
 

@@ -176,8 +176,8 @@ void Estimator<Scalar, I, A, H>::reopen_coupled(bool translation_too) {
 }
 
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-bool Estimator<Scalar, I, A, H>::guard_coupled() {
-  const Integrity i = guard_integrity(static_cast<InsFilter<Scalar>&>(ins_));
+bool Estimator<Scalar, I, A, H>::guard_coupled(CovarianceCheck depth) {
+  const Integrity i = guard_integrity(static_cast<InsFilter<Scalar>&>(ins_), depth);
   if (i == Integrity::repaired) ++estimate_.covariance_repairs, latch(flag_covariance_repaired);
   if (i == Integrity::lost) reinitialise();
   return i != Integrity::lost;
@@ -227,7 +227,7 @@ void Estimator<Scalar, I, A, H>::fuse_coupled(Sensor, TimeUs, const Update&) {}
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
 void Estimator<Scalar, I, A, H>::reopen_coupled(bool) {}
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>
-bool Estimator<Scalar, I, A, H>::guard_coupled() {
+bool Estimator<Scalar, I, A, H>::guard_coupled(CovarianceCheck) {
   return true;
 }
 template <typename Scalar, std::size_t I, std::size_t A, std::size_t H>

@@ -7,8 +7,9 @@
 // what finite precision, overflow or a wrong configuration can still do: lose symmetry, drive a
 // variance to zero or below, or leave an indefinite matrix that a later gain would amplify.
 //
-// Check (cheap: one 6x6 Cholesky, 6^3/6 multiply-adds): finite, symmetric to a few ulps of the
-// largest variance, positive diagonal, LLT succeeds.
+// Check: finite, symmetric to a few ulps of the largest variance, positive diagonal, correlations
+// inside [-1, 1] (the quick check, every step), every Cholesky pivot positive (the full check, N^3/6
+// multiply-adds: after the steps that fused a measurement, and periodically).
 // Repair, smallest change first: symmetrise; a diagonal block that is not finite or not positive
 // definite is reset to its initial covariance (a fresh start of those three states) and its
 // cross-covariance dropped; if the whole is still not positive definite the cross-covariance B is
@@ -35,22 +36,69 @@ enum CovarianceRepair : std::uint8_t {
   repair_dropped_cross = 1u << 3,       ///< B set to zero
 };
 
-/// True when P is finite, symmetric, with a positive diagonal, and positive definite.
+/// How much of the check to run. A propagation takes a positive definite P to Phi P Phi^T + Q_d,
+/// positive definite again but for rounding; an update subtracts from it. So the Estimator runs the
+/// whole check after every step that fused a measurement and every integrity_full_check_steps-th step,
+/// and the quick part (everything but the Cholesky factor, O(N^2)) on the other steps.
+enum class CovarianceCheck : std::uint8_t {
+  quick,  ///< finite, symmetric, positive diagonal, every correlation inside [-1, 1]
+  full,   ///< quick, and positive definite (the Cholesky factor exists)
+};
+
+/// The quick check: P finite, symmetric (to 16 ulps of its largest variance), with a positive
+/// diagonal, and P_ij^2 <= P_ii P_jj for every pair (each 2 x 2 principal minor non-negative):
+/// necessary for positive definiteness, not sufficient. One pass over the upper triangle. NaN fails
+/// every comparison: a NaN or infinite diagonal fails the first loop, a NaN or infinite off-diagonal
+/// entry the symmetry test (|a - b| is NaN or infinite).
 template <typename Scalar, int N>
-bool covariance_ok(const Eigen::Matrix<Scalar, N, N>& P) {
-  if (!is_finite(P)) return false;
-  const Scalar largest = P.diagonal().cwiseAbs().maxCoeff();
+bool covariance_plausible(const Eigen::Matrix<Scalar, N, N>& P) {
+  static_assert(N > 0, "a fixed-size covariance");
+  Scalar largest = Scalar(0);
+  for (int i = 0; i < N; ++i) {
+    const Scalar d = P(i, i);
+    if (!(d > Scalar(0)) || !(d <= std::numeric_limits<Scalar>::max())) return false;
+    largest = d > largest ? d : largest;
+  }
   const Scalar tol = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * largest;
-  if (!((P - P.transpose()).cwiseAbs().maxCoeff() <= tol)) return false;
-  if (!(P.diagonal().minCoeff() > Scalar(0))) return false;
-  return Eigen::LLT<Eigen::Matrix<Scalar, N, N>>(P).info() == Eigen::Success;
+  bool fine = true;
+  for (int j = 1; j < N; ++j)
+    for (int i = 0; i < j; ++i)
+      fine &= std::abs(P(i, j) - P(j, i)) <= tol && P(i, j) * P(i, j) <= P(i, i) * P(j, j);
+  return fine;
+}
+
+/// The full check: the quick one, and positive definite (every pivot of the Cholesky factor
+/// positive). The factor by rows in a local array (left-looking, each entry one dot product), not
+/// Eigen's LLT, whose unblocked loop calls its general matrix-vector kernel per column: the coupled
+/// filter's 15 x 15 check costs half as much.
+template <typename Scalar, int N>
+bool covariance_ok(const Eigen::Matrix<Scalar, N, N>& P, CovarianceCheck depth = CovarianceCheck::full) {
+  if (!covariance_plausible(P)) return false;
+  if (depth == CovarianceCheck::quick) return true;
+  Scalar L[N][N];  // L[i][k], k <= i: the Cholesky factor's rows
+  for (int j = 0; j < N; ++j) {
+    Scalar pivot = P(j, j);
+    for (int k = 0; k < j; ++k) pivot -= L[j][k] * L[j][k];
+    if (!(pivot > Scalar(0))) return false;
+    const Scalar ljj = std::sqrt(pivot);
+    L[j][j] = ljj;
+    const Scalar inv = Scalar(1) / ljj;
+    for (int i = j + 1; i < N; ++i) {
+      Scalar a = P(i, j);
+      for (int k = 0; k < j; ++k) a -= L[i][k] * L[j][k];
+      L[i][j] = a * inv;
+    }
+  }
+  return true;
 }
 
 /// Repairs P in place (see the file comment); initial holds the diagonal of the initial covariance
-/// (all positive). Returns CovarianceRepair bits; repair_none when P was already fine.
+/// (all positive). Returns CovarianceRepair bits; repair_none when P passed the check of the given
+/// depth (a repair, once needed, always ends with the full check).
 template <typename Scalar>
-std::uint8_t repair_covariance(Matrix6<Scalar>& P, const Vector6<Scalar>& initial) {
-  if (covariance_ok(P)) return repair_none;
+std::uint8_t repair_covariance(Matrix6<Scalar>& P, const Vector6<Scalar>& initial,
+                               CovarianceCheck depth = CovarianceCheck::full) {
+  if (covariance_ok(P, depth)) return repair_none;
   std::uint8_t done = 0;
   const Matrix6<Scalar> sym = (P + P.transpose()) / Scalar(2);
   if (is_finite(P) && sym != P) done |= repair_symmetrised;
