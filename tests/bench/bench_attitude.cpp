@@ -1,5 +1,8 @@
-// AttitudeFilter: propagate (rates and delta-theta increments) and each update, float and double.
+// AttitudeFilter: propagate (rates and delta-theta increments) and each update, float and double;
+// and issue 15's workload for the filter alone, per IMU sample (Workload).
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 
 #include "heliest/attitude/attitude_filter.hpp"
 
@@ -74,6 +77,33 @@ void PropagateAndAttitude(benchmark::State& state) {
   }
 }
 
+// Issue 15's workload for the attitude filter alone, per IMU sample: a propagation at 100 Hz and,
+// with every tenth, the inclinometer and compass updates (10 Hz), on the hover of bench_estimator.cpp
+// (level, turning at kHoverYawRate about the vertical: the rates, the inclinometers and the compass
+// agree, so no gate rejects). The peers of docs/performance.md get the same hover
+// (tools/results/peer_timing.py). Counter "rejected": updates the gates rejected (0 on this flight).
+constexpr double kHoverYawRate = 0.05;  // rad/s
+
+template <typename S>
+void Workload(benchmark::State& state) {
+  heliest::AttitudeFilter<S> f;
+  f.initialise(heliest::Quaternion<S>());
+  const heliest::Vector3<S> w(S(0), S(0), S(kHoverYawRate));
+  long k = 0;
+  double rejected = 0;
+  for (auto _ : state) {
+    ++k;
+    f.propagate(w, S(0.01));
+    if (k % 10 == 0) {
+      const auto ri = f.update_inclinometers(S(0), S(0));
+      const auto rc = f.update_compass(S(std::remainder(kHoverYawRate * 0.01 * double(k), 2.0 * M_PI)));
+      rejected += double(!ri.accepted()) + double(!rc.accepted());
+    }
+    benchmark::DoNotOptimize(f.quaternion().coeffs().data());
+  }
+  state.counters["rejected"] = rejected;
+}
+
 BENCHMARK_TEMPLATE(Propagate, double);
 BENCHMARK_TEMPLATE(Propagate, float);
 BENCHMARK_TEMPLATE(PropagateIncrement, double);
@@ -84,5 +114,7 @@ BENCHMARK_TEMPLATE(PropagateAndCompass, double);
 BENCHMARK_TEMPLATE(PropagateAndCompass, float);
 BENCHMARK_TEMPLATE(PropagateAndAttitude, double);
 BENCHMARK_TEMPLATE(PropagateAndAttitude, float);
+BENCHMARK_TEMPLATE(Workload, double);
+BENCHMARK_TEMPLATE(Workload, float);
 
 }  // namespace
