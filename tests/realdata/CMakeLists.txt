@@ -46,6 +46,9 @@ endif()
 # The test bed (issue 13): its metrics on hand-made errors; end to end with the peers (skips without them).
 heliest_add_python_test(testbed_metrics test_testbed_metrics.py)
 set_tests_properties(testbed_metrics PROPERTIES LABELS "realdata;testbed")
+# The peers' timing script of tools/make-performance on a short hover (skips without the peers).
+heliest_add_python_test(peer_timing test_peer_timing.py)
+set_tests_properties(peer_timing PROPERTIES LABELS "realdata;testbed")
 if(TARGET heliest-run AND TARGET heliest-testbed)
   heliest_add_python_test(testbed_peers test_testbed_peers.py $<TARGET_FILE:heliest-testbed> $<TARGET_FILE:heliest-run>)
   set_tests_properties(testbed_peers PROPERTIES LABELS "realdata;testbed" TIMEOUT 300 COST 9)
