@@ -29,6 +29,7 @@ Each peer's estimates are checked against the hover's truth over the last quarte
   python -m heliest_tools.peer_timing [--seconds S] [--runs N] [--out FILE.json]
 """
 import argparse
+import datetime
 import json
 import math
 import platform
@@ -142,6 +143,7 @@ def time_peers(seconds=60.0, runs=7):
     conv_cpu, _, _ = measure(lambda: testbed.to_ned_true_north(raw, Q_NED_FROM_ENU, 0.0), runs)
     return {"workload": f"level hover turning at {YAW_RATE} rad/s in yaw; 100 Hz gyro and accelerometer, "
                         f"10 Hz magnetometer; {seconds:g} s; white noise (per sample) {NOISE}",
+            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
             "samples": n, "runs": runs, "statistic": "median over the runs",
             "versions": testbed.versions(), "python": platform.python_version(),
             "conversion_ns_per_sample": conv_cpu / n, "peers": peers}
