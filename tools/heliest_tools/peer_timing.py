@@ -20,27 +20,35 @@ What each peer is given and how it is called:
     10 Hz and getQuat9D per sample from Python): the interpreter's share of a per-sample loop;
   Fusion (imufusion.Ahrs, defaults but the sample rate): testbed.py's run_fusion, a Python loop of
     one update per sample with the latest magnetometer sample held (imufusion has no batch call), so
-    its figure is an upper bound on Fusion's C, most of it the interpreter.
+    its figure is an upper bound on Fusion's C, most of it the interpreter;
+  Fusion (C), with --fusion-c PROGRAM (tools/results/fusion_timing.c, built by tools/make-performance
+    against the C sources of imufusion's source distribution): the same samples, held magnetometer
+    and settings, FusionAhrsUpdate and FusionAhrsGetQuaternion per sample in a C loop (zero field
+    rows before the first magnetometer sample, which Fusion's update skips, where run_fusion calls
+    update_no_magnetometer).
 The two testbed.py callers also turn the estimates to body-to-NED (vectorised, after the loop): that
 conversion's own time per sample is printed as "conversion_ns_per_sample" (a small part of theirs).
 Each peer's estimates are checked against the hover's truth over the last quarter of the record
 (total error for the 9D filters and Fusion, inclination for VQF 6D): "error_deg".
 
-  python -m heliest_tools.peer_timing [--seconds S] [--runs N] [--out FILE.json]
+  python -m heliest_tools.peer_timing [--seconds S] [--runs N] [--fusion-c PROGRAM] [--out FILE.json]
 """
 import argparse
 import datetime
 import json
 import math
+import os
 import platform
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
 
 from heliest_tools import testbed
-from heliest_tools.frames import Q_NED_FROM_ENU
+from heliest_tools.frames import Q_NED_FROM_ENU, quat_normalise
 
 YAW_RATE = 0.05  # rad/s (tests/bench: kHoverYawRate, kYawRate)
 DT = 0.01  # s
@@ -88,6 +96,25 @@ def vqf_batch(imu, mag, cls_name, nine):
     return run
 
 
+def fusion_c(program, imu, mag, runs):
+    """(CPU ns, wall ns per sample, body-to-NWU quaternions) of fusion_timing.c's PROGRAM on the
+    record: Fusion's units (deg/s, g), the latest magnetometer sample held, zero before the first."""
+    j = testbed.held_mag_index(imu, mag)
+    held = np.zeros_like(imu["gyr"])
+    held[j >= 0] = mag["mag"][j[j >= 0]]
+    rec = np.hstack([np.degrees(imu["gyr"]), imu["acc"] / testbed.G0, held]).astype(np.float32)
+    with tempfile.TemporaryDirectory() as d:
+        rec_path, q_path = os.path.join(d, "record.f32"), os.path.join(d, "quaternions.f64")
+        rec.tofile(rec_path)
+        r = subprocess.run([program, rec_path, q_path, str(runs), repr(1.0 / DT)], capture_output=True, text=True,
+                           check=True)
+        out = json.loads(r.stdout)
+        q = np.fromfile(q_path, dtype=np.float64).reshape(-1, 4)
+    if out["samples"] != len(rec) or len(q) != len(rec):
+        raise RuntimeError(f"{program}: {out['samples']} samples timed, {len(q)} estimates, of {len(rec)}")
+    return out["cpu_ns_per_sample"], out["wall_ns_per_sample"], quat_normalise(q)
+
+
 def measure(call, runs):
     """(median CPU ns, median wall ns, last result) of call() over runs runs, after one warm-up."""
     result = call()
@@ -119,9 +146,11 @@ PEERS = (
     ("Fusion, Python loop", "testbed.run_fusion: imufusion.Ahrs().update per sample, get_quaternion",
      "gyro (deg/s) and accelerometer (g) at 100 Hz, the latest 10 Hz magnetometer sample held", "total"),
 )
+FUSION_C = ("Fusion (C)", "fusion_timing.c: FusionAhrsUpdate, FusionAhrsGetQuaternion per sample, a C loop",
+            "as Fusion's Python loop (float32)", "total")
 
 
-def time_peers(seconds=60.0, runs=7):
+def time_peers(seconds=60.0, runs=7, fusion_program=None):
     imu, mag, q_true = hover(seconds)
     n = len(q_true)
     calls = {
@@ -131,14 +160,19 @@ def time_peers(seconds=60.0, runs=7):
         "VQF 9D, Python loop": (lambda: testbed.run_vqf(imu, mag, 0.0), None),
         "Fusion, Python loop": (lambda: testbed.run_fusion(imu, mag, 0.0), None),
     }
+    def row(spec, cpu_ns, wall_ns, q_ned):
+        name, call_text, given, metric = spec
+        return {"name": name, "call": call_text, "given": given, "cpu_ns_per_sample": cpu_ns,
+                "wall_ns_per_sample": wall_ns, "error_deg": late_errors(q_ned, q_true), "checked": metric}
+
     peers = []
-    for name, call_text, given, metric in PEERS:
-        call, frame = calls[name]
+    for spec in PEERS:
+        call, frame = calls[spec[0]]
         cpu, wall, q = measure(call, runs)
-        q_ned = testbed.to_ned_true_north(q, frame, 0.0) if frame is not None else q
-        err = late_errors(q_ned, q_true)
-        peers.append({"name": name, "call": call_text, "given": given, "cpu_ns_per_sample": cpu / n,
-                      "wall_ns_per_sample": wall / n, "error_deg": err, "checked": metric})
+        peers.append(row(spec, cpu / n, wall / n, testbed.to_ned_true_north(q, frame, 0.0) if frame is not None else q))
+    if fusion_program:
+        cpu, wall, q = fusion_c(fusion_program, imu, mag, runs)
+        peers.append(row(FUSION_C, cpu, wall, testbed.to_ned_true_north(q, testbed.Q_NED_FROM_NWU, 0.0)))
     raw = np.tile([1.0, 0.0, 0.0, 0.0], (n, 1))
     conv_cpu, _, _ = measure(lambda: testbed.to_ned_true_north(raw, Q_NED_FROM_ENU, 0.0), runs)
     return {"workload": f"level hover turning at {YAW_RATE} rad/s in yaw; 100 Hz gyro and accelerometer, "
@@ -153,11 +187,12 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="length of the hover record, s (100 Hz)")
     ap.add_argument("--runs", type=int, default=7, help="timed runs per peer (the median is reported)")
+    ap.add_argument("--fusion-c", default=None, help="tools/results/fusion_timing.c's program: the Fusion (C) row")
     ap.add_argument("--out", default=None, help="write the JSON here (default: standard output)")
     a = ap.parse_args(argv)
     if a.seconds * 100 < 4 or a.runs < 1:
         ap.error("need at least 4 samples and one run")
-    result = time_peers(a.seconds, a.runs)
+    result = time_peers(a.seconds, a.runs, a.fusion_c)
     text = json.dumps(result, indent=1)
     if a.out:
         with open(a.out, "w") as f:

@@ -73,7 +73,8 @@ def workload_table(medians, peers, machine):
         text += (f"the peers' from `tools/heliest_tools/peer_timing.py` (the same hover, {peers['samples']} samples, "
                  f"the median of {peers['runs']} runs of each peer over the whole record, each on a fresh filter; "
                  f"run {peers['date']}; Python {peers['python']}, vqf {v['vqf']}, imufusion {v['imufusion']}, "
-                 "the packages' own builds). The Python-loop rows are upper bounds dominated by the "
+                 "the packages' own builds; Fusion (C): Fusion's C sources from that imufusion's source "
+                 "distribution, compiled at -O3 with `tools/results/fusion_timing.c`, when present). The Python-loop rows are upper bounds dominated by the "
                  "interpreter (they also include the vectorised conversion of the estimates to NED, "
                  f"{peers['conversion_ns_per_sample']:.0f} ns per sample); the VQF loop beside VQF's batch call "
                  "shows the interpreter's share. ")
