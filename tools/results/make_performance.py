@@ -60,6 +60,10 @@ def workload_table(medians, peers, machine):
     peer_timing.py JSON, or None when it did not run)."""
     rows = [(label, WORKLOAD_WORK[prog], medians[(prog, name)], f"`{prog}` `{name}`")
             for prog, name, label in WORKLOAD if (prog, name) in medians]
+    for prog, name, _ in WORKLOAD:
+        if (prog, name) not in medians:
+            print(f"make_performance.py: no benchmark {name} in {prog}: its row of the workload table is left out",
+                  file=sys.stderr)
     if peers:
         rows += [(p["name"], f"`{p['call']}`; given: {p['given']}", p["cpu_ns_per_sample"], "peer_timing.py")
                  for p in peers["peers"]]
