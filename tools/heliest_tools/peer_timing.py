@@ -150,7 +150,7 @@ FUSION_C = ("Fusion (C)", "fusion_timing.c: FusionAhrsUpdate, FusionAhrsGetQuate
             "as Fusion's Python loop (float32)", "total")
 
 
-def time_peers(seconds=60.0, runs=7, fusion_program=None):
+def time_peers(seconds=60.0, runs=25, fusion_program=None):
     imu, mag, q_true = hover(seconds)
     n = len(q_true)
     calls = {
@@ -186,7 +186,7 @@ def time_peers(seconds=60.0, runs=7, fusion_program=None):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="length of the hover record, s (100 Hz)")
-    ap.add_argument("--runs", type=int, default=7, help="timed runs per peer (the median is reported)")
+    ap.add_argument("--runs", type=int, default=25, help="timed runs per peer (the median is reported)")
     ap.add_argument("--fusion-c", default=None, help="tools/results/fusion_timing.c's program: the Fusion (C) row")
     ap.add_argument("--out", default=None, help="write the JSON here (default: standard output)")
     a = ap.parse_args(argv)

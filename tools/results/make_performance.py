@@ -74,7 +74,9 @@ def workload_table(medians, peers, machine):
             "heliest's from the Google Benchmark programs above (median of 3 repetitions), ")
     if peers:
         v = peers["versions"]
-        text += (f"the peers' from `tools/heliest_tools/peer_timing.py` (the same hover, {peers['samples']} samples, "
+        text += (f"the peers' from `tools/heliest_tools/peer_timing.py` (the same hover, {peers['samples']} samples, with a "
+                 "little seeded white noise that heliest's benchmarks do not have: exact samples hold Fusion at its "
+                 "upside-down start; "
                  f"the median of {peers['runs']} runs of each peer over the whole record, each on a fresh filter; "
                  f"run {peers['date']}; Python {peers['python']}, vqf {v['vqf']}, imufusion {v['imufusion']}, "
                  "the packages' own builds; Fusion (C): Fusion's C sources from that imufusion's source "
