@@ -6,7 +6,7 @@ rad/s, the specific force (0, 0, -g0)) and a 10 Hz magnetometer (a field of 0.2 
 gauss down, turned into the body by the yaw), with a little seeded white noise (gyro 0.002 rad/s,
 accelerometer 0.05 m/s^2, magnetometer 0.002 gauss per sample): exact samples would hold Fusion at
 its start, upside down (its accelerometer feedback is a cross product, zero for exactly opposite
-vectors; VQF's start is the same identity). Each peer runs over the whole record (60 s,
+vectors; VQF leaves the same identity start on exact samples too). Each peer runs over the whole record (60 s,
 6000 samples by default), fresh, several times; the figure is the median over the runs of the CPU
 time (and of the wall time) of the peer's call, divided by the number of IMU samples.
 
