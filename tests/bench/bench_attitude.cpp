@@ -81,7 +81,7 @@ void PropagateAndAttitude(benchmark::State& state) {
 // with every tenth, the inclinometer and compass updates (10 Hz), on the hover of bench_estimator.cpp
 // (level, turning at kHoverYawRate about the vertical: the rates, the inclinometers and the compass
 // agree, so no gate rejects). The peers of docs/performance.md get the same hover
-// (tools/results/peer_timing.py). Counter "rejected": updates the gates rejected (0 on this flight).
+// (tools/heliest_tools/peer_timing.py). Counter "rejected": updates the gates rejected (0 on this flight).
 constexpr double kHoverYawRate = 0.05;  // rad/s
 
 template <typename S>
