@@ -142,7 +142,7 @@ std::vector<Key> make_keys() {
       {"estimator", "integrity_full_check_steps", Part::estimator, U32(estimator.integrity_full_check_steps), "1",
        "1 .. 4294967295",
        "the integrity check's Cholesky factor: after a step that fused a measurement and every this many steps "
-       "(the other steps: finite, symmetric, positive diagonal, correlations inside [-1, 1])"},
+       "(the other steps: every entry finite, every variance positive)"},
       {"estimator", "magnetic_declination", Part::estimator, REAL(estimator.magnetic_declination), "rad",
        "-pi .. pi", "magnetic declination, east positive: true heading = magnetic heading + declination", d,
        "deg"},

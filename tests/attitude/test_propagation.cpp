@@ -68,6 +68,26 @@ TYPED_TEST(Propagation, ExactForConstantRate) {
   EXPECT_EQ(q[3], S(1));
 }
 
+// Eq. 10 as the paper writes it, with the 4 x 4 matrices (math/skew.hpp's Omega, the commutator
+// of Omega(w_now) and Omega(w_prev)): the oracle of propagate_quaternion's quaternion form.
+TYPED_TEST(Propagation, TheQuaternionFormIsEquationTenWithItsMatrices) {
+  using S = TypeParam;
+  heliest::test::Rng rng(7);
+  const double tol = heliest::test::is_float<S> ? 4e-7 : 1e-15;
+  for (int i = 0; i < 500; ++i) {
+    const double scale = std::pow(10.0, -4.0 + 5.0 * double(i % 6) / 5.0);  // 1e-4 .. 10 rad/s
+    const heliest::Vector3<S> wp = (rng.normal3() * scale).cast<S>(), wn = (rng.normal3() * scale).cast<S>();
+    const S dt = S(0.01);
+    const heliest::Quaternion<S> q0 = heliest::Quaternion<S>::from_rotation_vector(rng.normal3().cast<S>());
+    const heliest::Matrix4<S> Op = heliest::Omega(wp), On = heliest::Omega(wn);
+    const heliest::Matrix4<S> M =
+        heliest::quaternion_exp_matrix<S>((wp + wn) / S(2), dt) + (On * Op - Op * On) * (dt * dt / S(48));
+    const heliest::Vector4<S> want = (M * q0.coeffs()).normalized();
+    const heliest::Vector4<S> got = heliest::propagate_quaternion(q0, wp, wn, dt).coeffs();
+    EXPECT_LT(double((got - want).norm()), tol) << "|w| about " << scale;
+  }
+}
+
 TEST(Propagation, HigherOrderForLinearRateAndTheCommutatorIsWhatMakesIt) {
   // w(t) = a + b t with a and b not parallel. Without the commutator the step misses the second
   // Magnus term and its global error falls as dt^2. With it, the truncation exp(O1) + O2 of

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -88,11 +87,11 @@ TYPED_TEST(Integrity, EveryCorruptionIsFoundAndRepaired) {
 }
 
 // The check's Cholesky against the eigenvalues, at both sizes the filters use (6 and the coupled
-// filter's 15): P = V diag(lambda) V^T, V a random rotation, the eigenvalues spread over six decades,
+// filter's 15): P = V diag(lambda) V^T, V a random rotation, the eigenvalues spread over three decades,
 // the smallest +-1e-4 of the largest (clear of the rounding at either precision): the check says
 // positive definite exactly when the smallest is positive, and the quick check (no Cholesky factor)
-// passes both. Then an infinite entry, off the diagonal and on it, a correlation above 1 and an
-// asymmetric entry fail.
+// passes both. Then an infinite entry, off the diagonal and on it, and a NaN fail both checks; a
+// correlation above 1 and an asymmetric entry fail the full one.
 template <typename S, int N>
 void check_against_eigenvalues(heliest::test::Rng& rng) {
   using MatD = Eigen::Matrix<double, N, N>;
@@ -109,14 +108,7 @@ void check_against_eigenvalues(heliest::test::Rng& rng) {
     const Eigen::Matrix<double, N, N> Pd = P.template cast<double>();
     ASSERT_EQ(Eigen::SelfAdjointEigenSolver<MatD>(Pd).eigenvalues().minCoeff() > 0, positive);
     EXPECT_EQ(covariance_ok(P), positive) << "N " << N << ", draw " << i;
-    // The quick check sees the correlations only: it passes the indefinite matrices too, whose
-    // correlations (computed here in double) are all inside [-1, 1].
-    double largest_correlation = 0.0;
-    for (int r = 0; r < N; ++r)
-      for (int c = 0; c < r; ++c)
-        largest_correlation = std::max(largest_correlation, std::abs(Pd(r, c)) / std::sqrt(Pd(r, r) * Pd(c, c)));
-    ASSERT_LT(largest_correlation, 1.0);
-    EXPECT_TRUE(covariance_ok(P, CovarianceCheck::quick)) << "N " << N << ", draw " << i;
+    EXPECT_TRUE(covariance_ok(P, CovarianceCheck::quick)) << "the quick check has no factor: N " << N;
     if (!positive) continue;
     Eigen::Matrix<S, N, N> Q = P;
     const int r = int(rng.next() % N), c = int((r + 1 + rng.next() % (N - 1)) % N);
@@ -127,11 +119,14 @@ void check_against_eigenvalues(heliest::test::Rng& rng) {
     EXPECT_FALSE(covariance_ok(Q)) << "an infinite variance, N " << N;
     EXPECT_FALSE(covariance_ok(Q, CovarianceCheck::quick)) << "an infinite variance, N " << N;
     Q = P;
+    Q(c, r) = std::numeric_limits<S>::quiet_NaN();  // one entry only: asymmetric and not finite
+    EXPECT_FALSE(covariance_ok(Q, CovarianceCheck::quick)) << "a NaN covariance, N " << N;
+    Q = P;
     Q(r, c) = Q(c, r) = S(1.01) * std::sqrt(P(r, r) * P(c, c));  // a correlation above 1
-    EXPECT_FALSE(covariance_ok(Q, CovarianceCheck::quick)) << "a correlation of 1.01, N " << N;
+    EXPECT_FALSE(covariance_ok(Q)) << "a correlation of 1.01, N " << N;
     Q = P;
     Q(r, c) += S(1e-3) * std::sqrt(P(r, r) * P(c, c));  // asymmetric
-    EXPECT_FALSE(covariance_ok(Q, CovarianceCheck::quick)) << "asymmetric, N " << N;
+    EXPECT_FALSE(covariance_ok(Q)) << "asymmetric, N " << N;
   }
 }
 

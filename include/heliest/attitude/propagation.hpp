@@ -25,13 +25,24 @@ Matrix4<Scalar> quaternion_exp_matrix(const Vector3<Scalar>& omega, Scalar dt) {
 
 /// Eq. 10: propagates q from t_{k-1} to t_k given the (bias-corrected) rates at both ends, then
 /// renormalises (the truncated commutator term is not exactly norm preserving).
+///
+/// Evaluated without 4 x 4 matrices: Omega is linear and Omega(a) Omega(b) - Omega(b) Omega(a) =
+/// 2 Omega(b x a), so the matrix of eq. 10 is cos(|w_avg| dt / 2) I + Omega(v) with
+/// v = f1(|w_avg| dt / 2) w_avg dt / 2 + (w_prev x w_now) dt^2 / 24, and one Omega(v) q is applied
+/// (tests/attitude/test_propagation.cpp checks it against the matrices).
 template <typename Scalar>
 Quaternion<Scalar> propagate_quaternion(const Quaternion<Scalar>& q, const Vector3<Scalar>& omega_prev,
                                         const Vector3<Scalar>& omega_now, Scalar dt) {
   const Vector3<Scalar> omega_avg = (omega_now + omega_prev) / Scalar(2);
-  const Matrix4<Scalar> Op = Omega(omega_prev), On = Omega(omega_now);
-  const Matrix4<Scalar> M = quaternion_exp_matrix(omega_avg, dt) + (On * Op - Op * On) * (dt * dt / Scalar(48));
-  return Quaternion<Scalar>(M * q.coeffs()).normalized();
+  const Scalar half = omega_avg.norm() * dt / Scalar(2);
+  const Vector3<Scalar> v =
+      omega_avg * (dt / Scalar(2) * kernels::f1(half)) + omega_prev.cross(omega_now) * (dt * dt / Scalar(24));
+  const Vector4<Scalar>& c = q.coeffs();
+  const Vector3<Scalar> cv = c.template head<3>();
+  Vector4<Scalar> out;
+  out.template head<3>() = cv * std::cos(half) - v.cross(cv) + v * c(3);  // Omega(v) q: skew(v) = -[v x]
+  out(3) = c(3) * std::cos(half) - v.dot(cv);
+  return Quaternion<Scalar>(out).normalized();
 }
 
 /// The first-order step (no commutator): exp(1/2 Omega(w_avg) dt) q. For comparison and tests.

@@ -182,8 +182,8 @@ struct EstimatorConfig {
   Scalar recovery_field_tolerance = Scalar(0.05);
   Scalar recovery_dip_tolerance = Scalar(3.0 * deg);
   /// After every step check the quaternion's norm and each filter's P and repair what fails
-  /// (integrity.hpp): the quick check (finite, symmetric, positive diagonal, correlations inside
-  /// [-1, 1]) every step; the full one (and its Cholesky factor) after a step that fused a
+  /// (integrity.hpp): the quick check (every entry finite, every variance positive) every step; the
+  /// full one (symmetric, positive definite: its Cholesky factor) after a step that fused a
   /// measurement and every integrity_full_check_steps-th step.
   bool check_integrity = true;
   std::uint32_t integrity_full_check_steps = 10;

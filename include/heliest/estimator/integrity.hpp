@@ -7,9 +7,9 @@
 // what finite precision, overflow or a wrong configuration can still do: lose symmetry, drive a
 // variance to zero or below, or leave an indefinite matrix that a later gain would amplify.
 //
-// Check: finite, symmetric to a few ulps of the largest variance, positive diagonal, correlations
-// inside [-1, 1] (the quick check, every step), every Cholesky pivot positive (the full check, N^3/6
-// multiply-adds: after the steps that fused a measurement, and periodically).
+// Check: finite with a positive diagonal (the quick check, every step); symmetric to a few ulps of
+// the largest variance and every Cholesky pivot positive (the full check, N^3/6 multiply-adds: after
+// the steps that fused a measurement, and periodically).
 // Repair, smallest change first: symmetrise; a diagonal block that is not finite or not positive
 // definite is reset to its initial covariance (a fresh start of those three states) and its
 // cross-covariance dropped; if the whole is still not positive definite the cross-covariance B is
@@ -36,45 +36,38 @@ enum CovarianceRepair : std::uint8_t {
   repair_dropped_cross = 1u << 3,       ///< B set to zero
 };
 
-/// How much of the check to run. A propagation takes a positive definite P to Phi P Phi^T + Q_d,
-/// positive definite again but for rounding; an update subtracts from it. So the Estimator runs the
-/// whole check after every step that fused a measurement and every integrity_full_check_steps-th step,
-/// and the quick part (everything but the Cholesky factor, O(N^2)) on the other steps.
+/// How much of the check to run. A propagation takes a positive definite P to Phi P Phi^T + Q_d:
+/// positive definite again but for rounding, and exactly symmetric (the filters mirror the upper
+/// triangle). What it can still do in one step is overflow or collapse a variance. An update
+/// subtracts from P. So the Estimator runs the whole check after every step that fused a
+/// measurement and every integrity_full_check_steps-th step, and the quick part on the others.
 enum class CovarianceCheck : std::uint8_t {
-  quick,  ///< finite, symmetric, positive diagonal, every correlation inside [-1, 1]
-  full,   ///< quick, and positive definite (the Cholesky factor exists)
+  quick,  ///< every entry finite, every variance positive
+  full,   ///< quick, symmetric, and positive definite (the Cholesky factor exists)
 };
 
-/// The quick check: P finite, symmetric (to 16 ulps of its largest variance), with a positive
-/// diagonal, and P_ij^2 <= P_ii P_jj for every pair (each 2 x 2 principal minor non-negative):
-/// necessary for positive definiteness, not sufficient. One pass over the upper triangle. NaN fails
-/// every comparison: a NaN or infinite diagonal fails the first loop, a NaN or infinite off-diagonal
-/// entry the symmetry test (|a - b| is NaN or infinite).
+/// The quick check: every entry of P finite and every diagonal entry positive. NaN fails every
+/// comparison (a NaN or infinite variance fails the first test, any other entry is_finite).
 template <typename Scalar, int N>
 bool covariance_plausible(const Eigen::Matrix<Scalar, N, N>& P) {
   static_assert(N > 0, "a fixed-size covariance");
-  Scalar largest = Scalar(0);
-  for (int i = 0; i < N; ++i) {
-    const Scalar d = P(i, i);
-    if (!(d > Scalar(0)) || !(d <= std::numeric_limits<Scalar>::max())) return false;
-    largest = d > largest ? d : largest;
-  }
-  const Scalar tol = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * largest;
-  bool fine = true;
-  for (int j = 1; j < N; ++j)
-    for (int i = 0; i < j; ++i)
-      fine &= std::abs(P(i, j) - P(j, i)) <= tol && P(i, j) * P(i, j) <= P(i, i) * P(j, j);
-  return fine;
+  const auto d = P.diagonal();
+  return d.minCoeff() > Scalar(0) && d.maxCoeff() <= std::numeric_limits<Scalar>::max() && is_finite(P);
 }
 
-/// The full check: the quick one, and positive definite (every pivot of the Cholesky factor
-/// positive). The factor by rows in a local array (left-looking, each entry one dot product), not
-/// Eigen's LLT, whose unblocked loop calls its general matrix-vector kernel per column: the coupled
-/// filter's 15 x 15 check costs half as much.
+/// The full check: the quick one; symmetric to 16 ulps of the largest variance; positive definite,
+/// every pivot of the Cholesky factor positive. The factor by rows in a local array (left-looking,
+/// each entry one dot product), not Eigen's LLT, whose unblocked loop calls its general
+/// matrix-vector kernel per column: the coupled filter's 15 x 15 check costs half as much.
 template <typename Scalar, int N>
 bool covariance_ok(const Eigen::Matrix<Scalar, N, N>& P, CovarianceCheck depth = CovarianceCheck::full) {
   if (!covariance_plausible(P)) return false;
   if (depth == CovarianceCheck::quick) return true;
+  const Scalar tol = Scalar(16) * std::numeric_limits<Scalar>::epsilon() * P.diagonal().maxCoeff();
+  bool symmetric = true;
+  for (int j = 1; j < N; ++j)
+    for (int i = 0; i < j; ++i) symmetric &= std::abs(P(i, j) - P(j, i)) <= tol;
+  if (!symmetric) return false;
   Scalar L[N][N];  // L[i][k], k <= i: the Cholesky factor's rows
   for (int j = 0; j < N; ++j) {
     Scalar pivot = P(j, j);

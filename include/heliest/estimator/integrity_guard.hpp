@@ -59,8 +59,8 @@ Integrity guard_integrity(InsFilter<Scalar>& f, CovarianceCheck depth = Covarian
       !is_finite(x.accel_bias))
     return Integrity::lost;
   const bool unit = std::abs(x.q.norm() - Scalar(1)) <= Scalar(64) * std::numeric_limits<Scalar>::epsilon();
+  if (covariance_ok(f.covariance(), depth) && unit) return Integrity::fine;
   Mat15 P = f.covariance();
-  if (covariance_ok(P, depth) && unit) return Integrity::fine;
   if (is_finite(P)) P = (P + P.transpose()) / Scalar(2);
   const Mat15 P0 = f.initial_covariance();
   for (int b = 0; b < ins::kStates; b += 3) {

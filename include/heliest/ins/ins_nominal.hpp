@@ -53,10 +53,10 @@ Vector3<Scalar> body_velocity_increment(const StrapdownStep<Scalar>& s) {
 
 /// Eqs. 10, I5, I6: x from t_k-1 to t_k. The biases are not changed.
 template <typename Scalar>
-void propagate_nominal(NominalState<Scalar>& x, const StrapdownStep<Scalar>& s, const NavFrame<Scalar>& nav) {
+void propagate_nominal(NominalState<Scalar>& x, const StrapdownStep<Scalar>& s, const NavConstants<Scalar>& nav) {
   using Vec3 = Vector3<Scalar>;
   const Matrix3<Scalar> C0 = x.q.rotation_matrix();
-  const Vec3 W = nav.earth_rate();
+  const Vec3& W = nav.earth_rate();
   const Vec3 we_body = C0 * W;
   const Vec3 dv_nav = C0.transpose() * body_velocity_increment(s);
   // Gravity and Coriolis at the step's midpoint (first predicted from the start), so that neither
@@ -71,6 +71,12 @@ void propagate_nominal(NominalState<Scalar>& x, const StrapdownStep<Scalar>& s, 
   const Vec3 w_avg = (s.w_start + s.w_end) / Scalar(2);
   const Vec3 we_end = attitude_Theta(w_avg, s.dt) * we_body;
   x.q = propagate_quaternion(x.q, Vec3(s.w_start - we_body), Vec3(s.w_end - we_end), s.dt).canonical();
+}
+
+/// The same from a NavFrame (its constants computed for the one step).
+template <typename Scalar>
+void propagate_nominal(NominalState<Scalar>& x, const StrapdownStep<Scalar>& s, const NavFrame<Scalar>& nav) {
+  propagate_nominal(x, s, NavConstants<Scalar>(nav));
 }
 
 }  // namespace ins

@@ -34,17 +34,39 @@ struct Wgs84 {
   static constexpr double m = 0.00344978650684;              ///< omega^2 a^2 b / GM
 };
 
+/// Eq. I2's two factors that depend on the latitude alone, from s2 = sin^2 phi: the surface
+/// gravity gamma_e (1 + k s2) / sqrt(1 - e^2 s2) and the height term's 1 + f + m - 2 f s2.
+template <typename Scalar>
+Scalar surface_gravity(Scalar s2) {
+  using W = Wgs84;
+  using S = Scalar;
+  return S(W::gamma_e) * (S(1) + S(W::k) * s2) / std::sqrt(S(1) - S(W::e2) * s2);
+}
+template <typename Scalar>
+Scalar height_coefficient(Scalar s2) {
+  using W = Wgs84;
+  using S = Scalar;
+  return S(1) + S(W::f) + S(W::m) - S(2.0 * W::f) * s2;
+}
+
+/// Eq. I2 from its latitude factors and the height h (m).
+template <typename Scalar>
+Scalar normal_gravity_at_height(Scalar surface, Scalar coefficient, Scalar h) {
+  using W = Wgs84;
+  using S = Scalar;
+  return surface * (S(1) - S(2) * h * coefficient / S(W::a) + S(3) * h * h / S(W::a * W::a));
+}
+
 /// Normal gravity (m/s^2, positive down) at geodetic latitude phi (rad) and ellipsoidal height h (m), eq. I2.
 template <typename Scalar>
 Scalar normal_gravity(Scalar phi, Scalar h) {
   // In Scalar (the same operations in the same order as in double): a float build links no double.
-  using W = Wgs84;
-  using S = Scalar;
-  const S s2 = std::sin(phi) * std::sin(phi);
-  const S surface = S(W::gamma_e) * (S(1) + S(W::k) * s2) / std::sqrt(S(1) - S(W::e2) * s2);
-  return surface * (S(1) - S(2) * h * (S(1) + S(W::f) + S(W::m) - S(2.0 * W::f) * s2) / S(W::a) +
-                    S(3) * h * h / S(W::a * W::a));
+  const Scalar s2 = std::sin(phi) * std::sin(phi);
+  return normal_gravity_at_height(surface_gravity(s2), height_coefficient(s2), h);
 }
+
+template <typename Scalar>
+struct NavConstants;
 
 /// The navigation frame's place on the Earth and what follows from it.
 template <typename Scalar>
@@ -57,31 +79,62 @@ struct NavFrame {
   Scalar flat_gravity = Scalar(0);
 
   /// Eq. I1 (zero when earth_rotation is off).
-  Vector3<Scalar> earth_rate() const {
-    if (!earth_rotation) return Vector3<Scalar>::Zero();
+  Vector3<Scalar> earth_rate() const;
+  /// Eq. I3: gravity (NED, m/s^2) at p (NED from the origin, m).
+  Vector3<Scalar> gravity(const Vector3<Scalar>& p) const;
+  /// Eq. I4: d gravity / d p at p (diagonal).
+  Vector3<Scalar> gravity_gradient(const Vector3<Scalar>& p) const;
+};
+
+/// What eqs. I1-I4 take from a NavFrame, its trigonometry done once: a filter keeps one and its
+/// steps evaluate gravity and the Earth's rate without a sine (NavFrame's own functions build one per
+/// call; both give the same bits).
+template <typename Scalar>
+struct NavConstants {
+  Vector3<Scalar> omega_ie = Vector3<Scalar>::Zero();  ///< eq. I1
+  Scalar height = Scalar(0);
+  Scalar flat_gravity = Scalar(0);
+  Scalar surface = Scalar(0);      ///< gamma(phi0, 0)
+  Scalar coefficient = Scalar(0);  ///< 1 + f + m - 2 f sin^2 phi0
+
+  NavConstants() = default;
+  explicit NavConstants(const NavFrame<Scalar>& nav) : height(nav.height), flat_gravity(nav.flat_gravity) {
     const Scalar w = Scalar(Wgs84::omega);
-    return Vector3<Scalar>(w * std::cos(latitude), Scalar(0), -w * std::sin(latitude));
+    if (nav.earth_rotation) omega_ie = Vector3<Scalar>(w * std::cos(nav.latitude), Scalar(0), -w * std::sin(nav.latitude));
+    const Scalar s2 = std::sin(nav.latitude) * std::sin(nav.latitude);
+    surface = surface_gravity(s2);
+    coefficient = height_coefficient(s2);
   }
 
-  /// Eq. I3: gravity (NED, m/s^2) at p (NED from the origin, m).
+  const Vector3<Scalar>& earth_rate() const { return omega_ie; }
+
   Vector3<Scalar> gravity(const Vector3<Scalar>& p) const {
     if (flat_gravity > Scalar(0)) return Vector3<Scalar>(Scalar(0), Scalar(0), flat_gravity);
-    const Scalar g = normal_gravity(latitude, height - p.z());
+    const Scalar g = normal_gravity_at_height(surface, coefficient, height - p.z());
     const Scalar inv_a = Scalar(1.0 / Wgs84::a);
     return Vector3<Scalar>(-g * p.x() * inv_a, -g * p.y() * inv_a, g);
   }
 
-  /// Eq. I4: d gravity / d p at p (diagonal).
   Vector3<Scalar> gravity_gradient(const Vector3<Scalar>& p) const {
-    using W = Wgs84;
     if (flat_gravity > Scalar(0)) return Vector3<Scalar>::Zero();
-    const Scalar g = normal_gravity(latitude, height - p.z());
-    const Scalar s = std::sin(latitude);
-    const Scalar inv_a = Scalar(1.0 / W::a);
-    return Vector3<Scalar>(-g * inv_a, -g * inv_a,
-                           Scalar(2) * g * inv_a * (Scalar(1 + W::f + W::m) - Scalar(2 * W::f) * s * s));
+    const Scalar g = normal_gravity_at_height(surface, coefficient, height - p.z());
+    const Scalar inv_a = Scalar(1.0 / Wgs84::a);
+    return Vector3<Scalar>(-g * inv_a, -g * inv_a, Scalar(2) * g * inv_a * coefficient);
   }
 };
+
+template <typename Scalar>
+Vector3<Scalar> NavFrame<Scalar>::earth_rate() const {
+  return NavConstants<Scalar>(*this).earth_rate();
+}
+template <typename Scalar>
+Vector3<Scalar> NavFrame<Scalar>::gravity(const Vector3<Scalar>& p) const {
+  return NavConstants<Scalar>(*this).gravity(p);
+}
+template <typename Scalar>
+Vector3<Scalar> NavFrame<Scalar>::gravity_gradient(const Vector3<Scalar>& p) const {
+  return NavConstants<Scalar>(*this).gravity_gradient(p);
+}
 
 }  // namespace ins
 }  // namespace heliest
