@@ -262,7 +262,7 @@ bool Estimator<Scalar, I, A, H>::align_in_flight(const GpsSample<Scalar>& s, con
   fix.t = seconds<Scalar>(s.time_us - first_fix_us_);
   first_fix_.t = Scalar(0);
   ins::FlightAlignmentInputs<Scalar> in;
-  const auto& nav = ins_.earth();
+  const auto nav = ins_.earth();
   in.gravity = nav.gravity(Vec3(s.position - R_att * l));
   in.earth_rate = nav.earth_rate();
   in.heading_source = attitude_.quaternion();

@@ -63,8 +63,7 @@ class InsFilter {
 
   /// The settings are validated as by set_config(): an invalid config is kept, reported by
   /// config_status() and by initialise(), and the filter stays uninitialised.
-  explicit InsFilter(const Config& config = Config())
-      : config_(config), earth_(config.nav), config_status_(validate(config)) {}
+  explicit InsFilter(const Config& config = Config()) : config_(config), config_status_(validate(config)) {}
 
   /// Starts at x0 with the configured diagonal covariance.
   Status initialise(const State& x0);
@@ -141,13 +140,13 @@ class InsFilter {
   bool initialised() const { return initialised_; }
   const InsCounters& counters() const { return counters_; }
   const Config& config() const { return config_; }
-  /// The configuration's gravity and Earth rate (eqs. I1-I4), computed once from config().nav.
-  const ins::NavConstants<Scalar>& earth() const { return earth_; }
+  /// The configuration's gravity and Earth rate (eqs. I1-I4) from config().nav: a step builds it
+  /// once (not kept: the Cortex-M4F firmware has no 28 B of RAM to spare).
+  ins::NavConstants<Scalar> earth() const { return ins::NavConstants<Scalar>(config_.nav); }
   Status config_status() const { return config_status_; }
   Status set_config(const Config& c) {
     if (const Status s = validate(c); s != Status::ok) return s;
     config_ = c;
-    earth_ = ins::NavConstants<Scalar>(c.nav);
     config_status_ = Status::ok;
     return Status::ok;
   }
@@ -201,7 +200,6 @@ class InsFilter {
   State injected(const Vec15& dx) const;
 
   Config config_;
-  ins::NavConstants<Scalar> earth_;  ///< config_.nav's gravity and Earth rate, the trigonometry done once
   Status config_status_ = Status::ok;
   State x_;
   Mat15 P_ = Mat15::Identity();
@@ -297,13 +295,14 @@ Status InsFilter<Scalar>::propagate(const Vec3& delta_theta, const Vec3& delta_v
   lin.R0 = x_.q.body_to_nav();
   lin.w = s.dtheta / dt;
   lin.f = s.dv / dt;
-  lin.earth_rate = earth_.earth_rate();
-  lin.gradient = earth_.gravity_gradient(x_.p);
+  const ins::NavConstants<Scalar> earth = this->earth();
+  lin.earth_rate = earth.earth_rate();
+  lin.gradient = earth.gravity_gradient(x_.p);
   lin.dt = dt;
   const ins::RotationSeries<Scalar> rotation(lin.w, dt);
   const ins::InsTransition<Scalar> T = ins::ins_transition(lin, rotation);
   P_ = ins::propagate_covariance(T, P_, ins::ins_process_noise_blocks(lin, imu_noise(), rotation));  // eq. I13
-  ins::propagate_nominal(x_, s, earth_);                                        // eqs. 10, I5, I6
+  ins::propagate_nominal(x_, s, earth);                                         // eqs. 10, I5, I6
   prev_dtheta_ = s.dtheta;
   prev_dv_ = s.dv;
   have_prev_ = true;
@@ -365,7 +364,7 @@ template <typename Scalar>
 typename InsFilter<Scalar>::Mat15 InsFilter<Scalar>::late_prior(const Epoch& at,
                                                                ins::StepLinearisation<Scalar>& lin) const {
   lin.R0 = at.x.q.body_to_nav();
-  lin.gradient = earth_.gravity_gradient(at.x.p);
+  lin.gradient = earth().gravity_gradient(at.x.p);
   lin.dt = at.tau;
   const Eigen::PartialPivLU<Mat15> lu(ins::ins_transition(lin).dense());
   // Single precision (the firmware's) column by column, keeping the allocator out of its image;
@@ -512,7 +511,7 @@ UpdateResult<Scalar, 2> InsFilter<Scalar>::update_gravity(const Epoch& at, const
   if (!initialised_) return invalid(UpdateResult<Scalar, 2>(), Status::not_initialised, counters_.gravity);
   if (!is_finite(f_body) || !is_finite(a_nav) || !std::isfinite(sigma))
     return invalid(UpdateResult<Scalar, 2>(), Status::non_finite_input, counters_.gravity);
-  const Vec3 f_nav = a_nav - earth_.gravity(at.x.p);
+  const Vec3 f_nav = a_nav - earth().gravity(at.x.p);
   const auto o = direction_observation(at.x.q, f_nav, f_body, config_.min_specific_force, config_.min_specific_force);
   return update_vector<2>(o, sigma > Scalar(0) ? sigma : config_.sigma_gravity, config_.gate_gravity,
                           counters_.gravity, at);

@@ -86,9 +86,9 @@ struct NavFrame {
   Vector3<Scalar> gravity_gradient(const Vector3<Scalar>& p) const;
 };
 
-/// What eqs. I1-I4 take from a NavFrame, its trigonometry done once: a filter keeps one and its
-/// steps evaluate gravity and the Earth's rate without a sine (NavFrame's own functions build one per
-/// call; both give the same bits).
+/// What eqs. I1-I4 take from a NavFrame, its trigonometry done once: a filter's step builds one and
+/// evaluates gravity (twice), its gradient and the Earth's rate from it (NavFrame's own functions
+/// build one per call; both give the same bits).
 template <typename Scalar>
 struct NavConstants {
   Vector3<Scalar> omega_ie = Vector3<Scalar>::Zero();  ///< eq. I1
