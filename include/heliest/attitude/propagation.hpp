@@ -37,11 +37,12 @@ Quaternion<Scalar> propagate_quaternion(const Quaternion<Scalar>& q, const Vecto
   const Scalar half = omega_avg.norm() * dt / Scalar(2);
   const Vector3<Scalar> v =
       omega_avg * (dt / Scalar(2) * kernels::f1(half)) + omega_prev.cross(omega_now) * (dt * dt / Scalar(24));
+  const Scalar cos_half = std::cos(half);
   const Vector4<Scalar>& c = q.coeffs();
   const Vector3<Scalar> cv = c.template head<3>();
   Vector4<Scalar> out;
-  out.template head<3>() = cv * std::cos(half) - v.cross(cv) + v * c(3);  // Omega(v) q: skew(v) = -[v x]
-  out(3) = c(3) * std::cos(half) - v.dot(cv);
+  out.template head<3>() = cv * cos_half - v.cross(cv) + v * c(3);  // Omega(v) q: skew(v) = -[v x]
+  out(3) = c(3) * cos_half - v.dot(cv);
   return Quaternion<Scalar>(out).normalized();
 }
 

@@ -123,7 +123,7 @@ Status Estimator<Scalar, I, A, H>::propagate(const Vec3& dtheta, const Vec3& dve
   // The alignment in flight's gyro frame turns with the attitude filter's bias-corrected increments
   // less the Earth's rate (it stays fixed in the navigation frame: eq. I22's C_nG is constant).
   if (config_.filter == FilterMode::coupled && config_.coupled.align_in_flight) {
-    const Vec3 earth = attitude_.quaternion().rotation_matrix() * ins_.earth().earth_rate();
+    const Vec3 earth = attitude_.quaternion().rotation_matrix() * ins_.config().nav.earth_rate();
     gyro_frame_.propagate(Vec3((rates ? Vec3(dtheta * dt) : dtheta) - (attitude_.bias() + earth) * dt),
                           rates ? Vec3(dvel * dt) : dvel, dt);
   }

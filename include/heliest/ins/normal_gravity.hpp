@@ -98,9 +98,8 @@ struct NavConstants {
   Scalar coefficient = Scalar(0);  ///< 1 + f + m - 2 f sin^2 phi0
 
   NavConstants() = default;
-  explicit NavConstants(const NavFrame<Scalar>& nav) : height(nav.height), flat_gravity(nav.flat_gravity) {
-    const Scalar w = Scalar(Wgs84::omega);
-    if (nav.earth_rotation) omega_ie = Vector3<Scalar>(w * std::cos(nav.latitude), Scalar(0), -w * std::sin(nav.latitude));
+  explicit NavConstants(const NavFrame<Scalar>& nav)
+      : omega_ie(nav.earth_rate()), height(nav.height), flat_gravity(nav.flat_gravity) {
     const Scalar s2 = std::sin(nav.latitude) * std::sin(nav.latitude);
     surface = surface_gravity(s2);
     coefficient = height_coefficient(s2);
@@ -125,7 +124,9 @@ struct NavConstants {
 
 template <typename Scalar>
 Vector3<Scalar> NavFrame<Scalar>::earth_rate() const {
-  return NavConstants<Scalar>(*this).earth_rate();
+  if (!earth_rotation) return Vector3<Scalar>::Zero();
+  const Scalar w = Scalar(Wgs84::omega);
+  return Vector3<Scalar>(w * std::cos(latitude), Scalar(0), -w * std::sin(latitude));
 }
 template <typename Scalar>
 Vector3<Scalar> NavFrame<Scalar>::gravity(const Vector3<Scalar>& p) const {
