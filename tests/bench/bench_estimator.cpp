@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <optional>
 
 #include "heliest/estimator/estimator.hpp"
 
@@ -21,6 +22,7 @@ enum Extra { kImuOnly, kAttitudeSensors, kGps, kMix };
 constexpr double kYawRate = 0.05;  // rad/s, about the vertical
 constexpr double kDt = 0.01;       // s
 constexpr double kLatitude = 0.6;  // rad
+constexpr long kCycle = 100;       // steps: one second of flight, the mix's period
 
 // The hover: yaw psi(t) = kYawRate t; the gyros also read the Earth's rate in the coupled mode (its
 // navigation frame turns with the Earth), and the accelerometers the gravity that mode models.
@@ -59,12 +61,12 @@ struct Hover {
 };
 
 template <typename S>
-heliest::Estimator<S> ready_estimator(FilterMode mode) {
+heliest::EstimatorConfig<S> bench_config(FilterMode mode) {
   heliest::EstimatorConfig<S> cfg;
   cfg.filter = mode;
   cfg.coupled.nav.latitude = S(kLatitude);
   cfg.timeout_periods = 1000000;  // a benchmark of IMU steps alone runs long without the other sensors
-  return heliest::Estimator<S>(cfg);
+  return cfg;
 }
 
 // One step of the flight at t: which sensors arrive with it is the benchmark's kind.
@@ -80,27 +82,54 @@ void push(heliest::Estimator<S>& est, const Hover<S>& h, TimeUs t, Extra extra) 
   if (gps) est.push(h.gps(t - 20000));
 }
 
-template <typename S, Extra extra, FilterMode mode>
-void Step(benchmark::State& state) {
-  const Hover<S> h(mode);
-  auto est = ready_estimator<S>(mode);
+// The estimator after 3 s of the mix: aligned, started, a few fixes in. Returns the time reached.
+template <typename S>
+TimeUs warm_up(heliest::Estimator<S>& est, const Hover<S>& h) {
   est.initialise(heliest::Quaternion<S>(), heliest::Vector3<S>::Zero());
   TimeUs t = 0;
-  for (; t < 3000000;) {  // 3 s of the mix: aligned, started, a few fixes in
+  while (t < 3000000) {
     t += 10000;
     push(est, h, t, kMix);
     est.step(t);
   }
-  const auto before = est.estimate();
+  return t;
+}
+
+template <typename S, Extra extra, FilterMode mode>
+void Step(benchmark::State& state) {
+  const Hover<S> h(mode);
+  const auto cfg = bench_config<S>(mode);
+  // Every kCycle steps (one second of flight) the estimator starts again from the warmed-up state,
+  // outside the timing (the Estimator owns lock-free rings, so it is rebuilt and warmed again rather
+  // than copied): each timed step is one of the same second's steps, and the figure does not depend on
+  // how many iterations the library chooses. Left to run, the IMU-only and GPS-only kinds drift into
+  // states a real loop never reaches (a covariance grown for hours without a fix, or shrunk by a fix
+  // every step), and their time per step changed by 40 % with the run's length. The pause and resume
+  // add about 1/kCycle of their two clock reads to a step.
+  std::optional<heliest::Estimator<S>> est(std::in_place, cfg);
+  TimeUs t = warm_up(*est, h);
+  const auto count = [](const heliest::Estimate<S>& e) {
+    return e.reinitialisations + e.attitude_resets + e.translation_resets;
+  };
+  long steps = 0, resets = 0, base = count(est->estimate());
+  bool navigating = true;
   for (auto _ : state) {
     t += 10000;
-    push(est, h, t, extra);
-    benchmark::DoNotOptimize(est.step(t));
+    push(*est, h, t, extra);
+    benchmark::DoNotOptimize(est->step(t));
+    if (++steps % kCycle == 0) {
+      state.PauseTiming();
+      navigating = navigating && est->estimate().mode == heliest::EstimatorMode::navigating;
+      resets += count(est->estimate()) - base;
+      est.emplace(cfg);
+      t = warm_up(*est, h);
+      base = count(est->estimate());
+      state.ResumeTiming();
+    }
   }
-  const auto& e = est.estimate();
-  state.counters["navigating"] = e.mode == heliest::EstimatorMode::navigating ? 1 : 0;
-  state.counters["resets"] = double(e.reinitialisations + e.attitude_resets + e.translation_resets -
-                                    before.reinitialisations - before.attitude_resets - before.translation_resets);
+  navigating = navigating && est->estimate().mode == heliest::EstimatorMode::navigating;
+  state.counters["navigating"] = navigating ? 1 : 0;
+  state.counters["resets"] = double(resets + count(est->estimate()) - base);
 }
 
 #define HELIEST_BENCH_STEPS(mode)                                                     \

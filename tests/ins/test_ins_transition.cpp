@@ -4,7 +4,7 @@
 // midpoint, and the noise by Van Loan's method on each sub-step (Eigen's MatrixFunctions, scaling and
 // squaring). At the IMU period (10 ms) and at ten times it; every block is held to the truncation
 // the header states. The covariance propagation by blocks (eq. I13, ins_covariance.hpp) against the
-// dense Phi P Phi^T + Q.
+// dense Phi P Phi^T + Q; the Joseph form by its rank-M factors (eq. I17) against the dense one.
 
 #include <gtest/gtest.h>
 
@@ -248,6 +248,64 @@ TYPED_TEST(InsTransition, SparsePropagationEqualsTheDenseProduct) {
     worst_q = std::max(worst_q, eq);
   }
   std::printf("worst scaled error %.3g, Q_d alone %.3g (bound %.3g)\n", worst, worst_q, tol);
+}
+
+// Eq. I17 by its rank-M factors (joseph_update) against the dense Joseph form (I - K H) P (I - K H)^T +
+// K R K^T in double from the same inputs, for M = 1, 3 and 6 (the yaw, a GPS position or velocity and
+// a whole fix), each with the optimal gain and with a wrong one (the optimal plus a random error: the
+// Joseph form holds for any gain, and keeps P positive definite for any gain). Entry by entry against
+// the prior's scale, bounds 1e-13 in double and 2e-5 in float; P+ exactly symmetric and positive
+// definite (Cholesky). H is random with some columns zero, as the measurement models' are.
+template <typename Scalar, int M>
+void check_joseph(heliest::test::Rng& rng, double tol, double& worst) {
+  using Mat15 = heliest::ins::Matrix15<Scalar>;
+  using MatM = Eigen::Matrix<Scalar, M, M>;
+  for (int k = 0; k < 20; ++k) {
+    Eigen::Matrix<double, 15, 15> L;
+    for (int i = 0; i < 15; ++i)
+      for (int j = 0; j < 15; ++j) L(i, j) = rng.normal();
+    const Mat15 P = (L * L.transpose() / 15.0 + Eigen::Matrix<double, 15, 15>::Identity() * 0.1).cast<Scalar>();
+    heliest::ins::Jacobian<Scalar, M> H;
+    for (int j = 0; j < 15; ++j) {
+      const bool zero = rng.uniform() < 0.4;
+      for (int i = 0; i < M; ++i) H(i, j) = zero ? Scalar(0) : Scalar(rng.normal());
+    }
+    Eigen::Matrix<double, M, M> C;
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; j < M; ++j) C(i, j) = rng.normal();
+    const MatM R = (C * C.transpose() * 0.1 + Eigen::Matrix<double, M, M>::Identity() * 0.05).template cast<Scalar>();
+    const MatrixXd Pd = P.template cast<double>(), Hd = H.template cast<double>(), Rd = R.template cast<double>();
+    const MatrixXd S = Hd * Pd * Hd.transpose() + Rd;
+    MatrixXd Kd = Pd * Hd.transpose() * S.inverse();
+    if (k % 2 == 1)
+      for (int i = 0; i < Kd.rows(); ++i)
+        for (int j = 0; j < M; ++j) Kd(i, j) += 0.3 * rng.normal();
+    const Eigen::Matrix<Scalar, 15, M> K = Kd.cast<Scalar>();
+    const MatrixXd Kc = K.template cast<double>();
+    const MatrixXd IKH = MatrixXd::Identity(15, 15) - Kc * Hd;
+    const MatrixXd dense = IKH * Pd * IKH.transpose() + Kc * Rd * Kc.transpose();
+    const Mat15 factored = heliest::ins::joseph_update(P, K, H, R);
+    double e = 0;
+    for (int i = 0; i < 15; ++i)
+      for (int j = 0; j < 15; ++j)
+        e = std::max(e, std::fabs(double(factored(i, j)) - dense(i, j)) / std::sqrt(Pd(i, i) * Pd(j, j)));
+    EXPECT_LT(e, tol) << "M " << M << " case " << k << (k % 2 ? " (a wrong gain)" : "");
+    EXPECT_EQ(factored, factored.transpose()) << "M " << M << " case " << k;
+    EXPECT_EQ(Eigen::LLT<MatrixXd>(factored.template cast<double>()).info(), Eigen::Success)
+        << "M " << M << " case " << k;
+    worst = std::max(worst, e);
+  }
+}
+
+TYPED_TEST(InsTransition, JosephByFactorsEqualsTheDenseJosephForAnyGain) {
+  using Scalar = TypeParam;
+  const double tol = heliest::test::is_float<Scalar> ? 2e-5 : 1e-13;
+  heliest::test::Rng rng(11);
+  double worst = 0;
+  check_joseph<Scalar, 1>(rng, tol, worst);
+  check_joseph<Scalar, 3>(rng, tol, worst);
+  check_joseph<Scalar, 6>(rng, tol, worst);
+  std::printf("worst scaled error %.3g (bound %.3g)\n", worst, tol);
 }
 
 }  // namespace

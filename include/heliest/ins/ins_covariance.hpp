@@ -18,6 +18,7 @@
 #include "heliest/ins/ins_process_noise.hpp"
 #include "heliest/ins/ins_transition.hpp"
 #include "heliest/ins/ins_types.hpp"
+#include "heliest/math/spd_solve.hpp"
 #include "heliest/math/types.hpp"
 
 namespace heliest {
@@ -112,6 +113,25 @@ Matrix15<Scalar> propagate_covariance(const InsTransition<Scalar>& T, const Matr
   N.template block<3, 3>(kAccelBias, kAccelBias) += Mat3::Identity() * Q.aa;
   N.template triangularView<Eigen::StrictlyLower>() = N.transpose();
   return N;
+}
+
+/// Eq. I17, the Joseph form (I - K H) P (I - K H)^T + K R K^T for any gain K, through its rank-M
+/// factors: A = (I - K H) P = P - K (H P), then A (I - K H)^T = A - (A H^T) K^T, then + (K R) K^T.
+/// Products of 15 x 15 x M instead of two dense 15 x 15 x 15 ones (an M-th of the work, or less), and
+/// the Joseph form still, not the expanded P - K H P - P H^T K^T + ... whose terms would cancel: for any
+/// K the result is the congruence of P plus K R K^T, so an error in K cannot make it indefinite.
+/// Exactly symmetric on return (math/spd_solve.hpp symmetric_part).
+template <typename Scalar, int M>
+Matrix15<Scalar> joseph_update(const Matrix15<Scalar>& P, const Eigen::Matrix<Scalar, kStates, M>& K,
+                               const Jacobian<Scalar, M>& H, const Eigen::Matrix<Scalar, M, M>& R) {
+  using Gain = Eigen::Matrix<Scalar, kStates, M>;
+  Matrix15<Scalar> A = P;
+  A.noalias() -= K.lazyProduct(Jacobian<Scalar, M>(H.lazyProduct(P)));
+  const Gain AHt = A.lazyProduct(H.transpose());
+  Matrix15<Scalar> out = A;
+  out.noalias() -= AHt.lazyProduct(K.transpose());
+  out.noalias() += Gain(K.lazyProduct(R)).lazyProduct(K.transpose());
+  return symmetric_part(out);
 }
 
 }  // namespace ins

@@ -180,14 +180,6 @@ class InsFilter {
     return n;
   }
 
-  /// (I - KH) P (I - KH)^T + K R K^T, symmetric.
-  static Mat15 joseph_form(const Mat15& P, const Mat15& KH, const Mat15& KRKt) {
-    const Mat15 IKH = Mat15::Identity() - KH;
-    Mat15 out = Mat15(IKH.lazyProduct(P)).lazyProduct(IKH.transpose());
-    out += KRKt;
-    return symmetric_part(out);
-  }
-
   /// Eq. I21: the prior at a late measurement's time, P_s = Phi^-1 (P - Q_d) Phi^-T over tau with the
   /// last step's rate and force (lin) from the attitude and position recorded at that time.
   Mat15 late_prior(const Epoch& at, ins::StepLinearisation<Scalar>& lin) const;
@@ -342,9 +334,9 @@ UpdateResult<Scalar, M> InsFilter<Scalar>::update(const Eigen::Matrix<Scalar, M,
   }
   // K = P H^T S^-1 = (S^-1 H P)^T (eq. I16), column by column (spd_solve.hpp).
   const Gain K = chol.solve(Eigen::Matrix<Scalar, M, ins::kStates>(PHt.transpose())).transpose();
-  // Joseph form (eq. I17), its 15 x 15 products in one function for every M; a late one carried
-  // from its time to the present (eqs. I13, I21).
-  Mat15 P = joseph_form(prior, Mat15(K.lazyProduct(H)), Mat15(Gain(K.lazyProduct(R)).lazyProduct(K.transpose())));
+  // Joseph form (eq. I17) by its rank-M factors (ins_covariance.hpp); a late one carried from its
+  // time to the present (eqs. I13, I21).
+  Mat15 P = ins::joseph_update(prior, K, H, R);
   Vec15 dx = K * residual;
   if (late) carry_forward(*at, lin, P, dx);
   const State x = injected(dx);  // eq. I18
