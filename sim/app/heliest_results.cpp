@@ -1,11 +1,13 @@
 // heliest-results: the Monte Carlo of the paper's scenario. Runs N seeds for each feedback source in
 // parallel, prints the accuracy, tracking and consistency tables, and writes them as JSON (and every
-// run as CSV) for the report generator (tools/make-report).
+// run as CSV) for the report generator (tools/make-report). --combinations: the same for every
+// helicopter and controller (the paper's verification, tools/make-verification), with its goals.
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -98,6 +100,33 @@ void print_tables(const MonteCarloConfig& c, const MonteCarloResult& r) {
   }
 }
 
+// False (with the non-finite statistics on stderr) when a statistic is not finite or a source had
+// no successful run.
+bool all_good(const MonteCarloResult& r) {
+  const std::vector<std::string> bad_stats = non_finite(r);
+  if (!bad_stats.empty()) {
+    std::cerr << "heliest-results: " << bad_stats.size() << " statistics are not finite (null in the JSON):";
+    for (const std::string& b : bad_stats) std::cerr << "\n  " << b;
+    std::cerr << "\n";
+    return false;
+  }
+  for (const FeedbackSummary& f : r.summaries)
+    if (f.runs == 0) return false;
+  return true;
+}
+
+void print_goals(const std::vector<CombinationResult>& rs) {
+  std::printf("\ngoals per combination (estimator feedback): tracking RMS within %.0fx of truth feedback's, "
+              "every NEES inside its 99.9%% bounds\n", kTrackingRatioGoal);
+  for (const CombinationResult& r : rs) {
+    const CombinationGoals& g = r.goals;
+    std::printf("  %-8s %-4s tracking ratio theta %.3f, phi %.3f: %s; NEES: %s\n", to_string(r.combination.helicopter),
+                to_string(r.combination.controller), g.theta_ratio, g.phi_ratio, g.tracking_met ? "met" : "MISSED",
+                !g.judged ? "not judged (truth and estimator feedback must both run)" : g.nees_met ? "met" : "MISSED");
+    for (const std::string& why : g.nees_outside) std::printf("    %s\n", why.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,6 +176,12 @@ int main(int argc, char** argv) {
       ->type_name("N")
       ->group(mc)
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1023}));
+  bool combinations = false;
+  app.add_flag("--combinations", combinations,
+               "the paper's verification: the Monte Carlo for each helicopter (a109, xcell60) and controller (io, lqr), "
+               "the scenario options applying to all, except the X-Cell's step commands (10 / -10 deg); its goals "
+               "judged; --json writes every combination")
+      ->group(mc);
   app.add_option("--json", json, "summaries, settings and seeds as JSON")->type_name("FILE")->group(mc);
   app.add_option("--runs-csv", csv, "every run's figures as CSV")->type_name("FILE")->group(mc);
   add_scenario_options(app, scenario, /*scenario_only=*/true);
@@ -164,6 +199,10 @@ int main(int argc, char** argv) {
               << c.scenario.duration << " s)\n";
     return 2;
   }
+  if (combinations && !csv.empty()) {
+    std::cerr << "heliest-results: --runs-csv is for one Monte Carlo, not with --combinations\n";
+    return 2;
+  }
   // A progress bar only for a person watching: stderr a terminal.
   const bool tty = isatty(STDERR_FILENO);
   auto progress = [&](int done, int total) {
@@ -172,6 +211,23 @@ int main(int argc, char** argv) {
                  done, total);
     if (done == total) std::fprintf(stderr, "\n");
   };
+  if (combinations) {
+    const std::vector<CombinationResult> rs =
+        run_combinations(c, verification_combinations(), tty ? progress : std::function<void(int, int)>{});
+    bool ok = true;
+    for (const CombinationResult& r : rs) {
+      std::printf("\n=== helicopter %s, controller %s ===\n", to_string(r.combination.helicopter),
+                  to_string(r.combination.controller));
+      print_tables(r.config, r.result);
+      ok = all_good(r.result) && ok;
+    }
+    print_goals(rs);
+    if (!json.empty() && !write_text(json, combinations_json(rs))) {
+      std::cerr << "heliest-results: cannot write '" << json << "'\n";
+      return 1;
+    }
+    return ok ? 0 : 1;
+  }
   const MonteCarloResult r = tty ? run_monte_carlo(c, progress) : run_monte_carlo(c);
   print_tables(c, r);
   if (!json.empty() && !write_text(json, to_json(c, r))) {
@@ -182,14 +238,5 @@ int main(int argc, char** argv) {
     std::cerr << "heliest-results: cannot write '" << csv << "'\n";
     return 1;
   }
-  const std::vector<std::string> bad_stats = non_finite(r);
-  if (!bad_stats.empty()) {
-    std::cerr << "heliest-results: " << bad_stats.size() << " statistics are not finite (null in the JSON):";
-    for (const std::string& b : bad_stats) std::cerr << "\n  " << b;
-    std::cerr << "\n";
-    return 1;
-  }
-  for (const FeedbackSummary& f : r.summaries)
-    if (f.runs == 0) return 1;
-  return 0;
+  return all_good(r) ? 0 : 1;
 }

@@ -78,7 +78,7 @@ RunResult run_one(const MonteCarloConfig& c, FeedbackSource f, std::uint64_t see
   ScenarioConfig sc = c.scenario;
   sc.seed = seed;
   sc.feedback = f;
-  const Model model;
+  const Model model = Model::of(c.helicopter);
   EstimatorObserver est(estimator_settings(sc), sc.alignment);
   const bool coupled = est.estimator().config().filter == heliest::FilterMode::coupled;
   DeadReckoningObserver dr(est);
@@ -299,6 +299,8 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
     put_number(j, v);
     j += ",\n";
   }
+  j += "    \"helicopter\": " + quoted(to_string(c.helicopter)) + ",\n";
+  j += "    \"controller\": " + quoted(to_string(s.controller)) + ",\n";
   j += "    \"alignment\": " + quoted(to_string(s.alignment)) + ",\n";
   j += "    \"filter\": " + quoted(heliest::to_string(s.estimator ? s.estimator->filter : s.filter)) + ",\n";
   j += std::string("    \"route\": ") + quoted(s.guidance.enabled ? to_string(s.guidance.route) : "off") + ",\n";
@@ -347,6 +349,99 @@ std::string to_json(const MonteCarloConfig& c, const MonteCarloResult& r) {
     j += i + 1 < r.summaries.size() ? "     }},\n" : "     }}\n";
   }
   j += "  ]\n}\n";
+  return j;
+}
+
+std::vector<Combination> verification_combinations() {
+  std::vector<Combination> out;
+  for (Helicopter h : {Helicopter::kA109, Helicopter::kXCell60})
+    for (ControllerKind k : {ControllerKind::kIoLinearising, ControllerKind::kLqr}) out.push_back({h, k});
+  return out;
+}
+
+MonteCarloConfig for_combination(const MonteCarloConfig& base, const Combination& k) {
+  MonteCarloConfig c = base;
+  c.helicopter = k.helicopter;
+  c.scenario.controller = k.controller;
+  if (k.helicopter == Helicopter::kXCell60) {
+    c.scenario.theta_cmd = kXCell60ThetaCmd;
+    c.scenario.phi_cmd = kXCell60PhiCmd;
+  }
+  return c;
+}
+
+CombinationGoals judge(const MonteCarloResult& r) {
+  CombinationGoals g;
+  const FeedbackSummary *truth = nullptr, *est = nullptr;
+  for (const FeedbackSummary& f : r.summaries) {
+    if (f.feedback == FeedbackSource::kTruth) truth = &f;
+    if (f.feedback == FeedbackSource::kEstimator) est = &f;
+  }
+  if (!truth || !est || truth->runs == 0 || est->runs == 0) return g;
+  auto mean = [](const FeedbackSummary& f, const char* name) {
+    for (const MetricSummary& m : f.metrics)
+      if (m.name == name) return m.mean;
+    return std::nan("");
+  };
+  g.theta_ratio = mean(*est, "tracking.theta.rms.deg") / mean(*truth, "tracking.theta.rms.deg");
+  g.phi_ratio = mean(*est, "tracking.phi.rms.deg") / mean(*truth, "tracking.phi.rms.deg");
+  // A failed run counts against both goals: its figures are not in the means.
+  const bool all_ran = truth->failed == 0 && est->failed == 0;
+  g.tracking_met = all_ran && g.theta_ratio <= kTrackingRatioGoal && g.phi_ratio <= kTrackingRatioGoal;
+  bool any = false;
+  for (const ConsistencySummary& cs : est->consistency) {
+    if (cs.name.rfind("nees.", 0) != 0) continue;
+    any = true;
+    if (cs.samples > 0 && cs.inside999()) continue;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s %.4g outside [%.4g, %.4g]", cs.name.c_str(), cs.average, cs.lower999,
+                  cs.upper999);
+    g.nees_outside.push_back(buf);
+  }
+  g.nees_met = all_ran && any && g.nees_outside.empty();
+  g.judged = true;
+  return g;
+}
+
+std::vector<CombinationResult> run_combinations(const MonteCarloConfig& base, const std::vector<Combination>& ks,
+                                                const std::function<void(int, int)>& progress) {
+  std::vector<CombinationResult> out;
+  const int per = static_cast<int>(base.feedbacks.size()) * base.seeds;
+  const int total = per * static_cast<int>(ks.size());
+  for (const Combination& k : ks) {
+    CombinationResult r;
+    r.combination = k;
+    r.config = for_combination(base, k);
+    const int before = per * static_cast<int>(out.size());
+    r.result = progress ? run_monte_carlo(r.config, [&](int done, int) { progress(before + done, total); })
+                        : run_monte_carlo(r.config);
+    r.goals = judge(r.result);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string combinations_json(const std::vector<CombinationResult>& r) {
+  std::string j = "{\n\"tool\": \"heliest-results --combinations\",\n\"tracking_ratio_goal\": ";
+  put_number(j, kTrackingRatioGoal);
+  j += ",\n\"combinations\": [\n";
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const CombinationResult& c = r[i];
+    const CombinationGoals& g = c.goals;
+    j += "{\"helicopter\": " + quoted(to_string(c.combination.helicopter)) +
+         ", \"controller\": " + quoted(to_string(c.combination.controller)) + ",\n \"goals\": {\"judged\": ";
+    j += g.judged ? "true" : "false";
+    j += ", \"theta_ratio\": ";
+    put_number(j, g.theta_ratio);
+    j += ", \"phi_ratio\": ";
+    put_number(j, g.phi_ratio);
+    j += std::string(", \"tracking_met\": ") + (g.tracking_met ? "true" : "false") +
+         ", \"nees_met\": " + (g.nees_met ? "true" : "false") + ", \"nees_outside\": [";
+    for (std::size_t k = 0; k < g.nees_outside.size(); ++k) j += (k ? ", " : "") + quoted(g.nees_outside[k]);
+    j += "]},\n \"monte_carlo\": " + to_json(c.config, c.result) + "}";
+    j += i + 1 < r.size() ? ",\n" : "\n";
+  }
+  j += "]\n}\n";
   return j;
 }
 

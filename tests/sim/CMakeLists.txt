@@ -37,6 +37,12 @@ heliest_add_test(sim_monte_carlo_test
   SOURCES test_monte_carlo.cpp test_guidance.cpp
   LIBS heliest::sim
   LABELS sim)
+# The paper's verification (heliest-results --combinations, issue 16 part 5): every helicopter,
+# controller and feedback source, its goals; short scenarios, about a second.
+heliest_add_test(sim_combinations_test
+  SOURCES test_combinations.cpp
+  LIBS heliest::sim
+  LABELS sim)
 heliest_add_test(sim_faults_test
   SOURCES test_faults.cpp
   LIBS heliest::sim

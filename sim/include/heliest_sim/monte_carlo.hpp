@@ -16,6 +16,7 @@ namespace heliest_sim {
 
 struct MonteCarloConfig {
   ScenarioConfig scenario;  // seed and feedback are set per run
+  Helicopter helicopter = Helicopter::kA109;  // the model flown (scenario.controller: its controller)
   std::vector<FeedbackSource> feedbacks = {FeedbackSource::kTruth, FeedbackSource::kSensors,
                                            FeedbackSource::kEstimator, FeedbackSource::kDeadReckoning};
   std::uint64_t first_seed = 1;
@@ -97,6 +98,50 @@ struct MonteCarloResult {
   double wall = 0;  // s, the whole Monte Carlo
   unsigned threads = 0;
 };
+
+// The paper's verification (issue 16): the Monte Carlo over every helicopter and controller, each
+// with every feedback source, the same estimator settings and sensor noise figures for all.
+struct Combination {
+  Helicopter helicopter = Helicopter::kA109;
+  ControllerKind controller = ControllerKind::kIoLinearising;
+};
+// The four combinations, A109 first, the paper's controller first.
+std::vector<Combination> verification_combinations();
+// The step commands the X-Cell 60 flies in place of the paper's 20 / -30 deg: 10 / -10 deg (theta,
+// phi). At the paper's steps it is 10 m/s sideways after 2.8 s, where its tail rotor needs more than
+// its 0.38 rad of pitch to hold the heading (docs/simulator.md); the A109 is four times its size.
+constexpr double kXCell60ThetaCmd = 10.0 * heliest::deg, kXCell60PhiCmd = -10.0 * heliest::deg;
+// base with the combination's helicopter and controller; the X-Cell's step commands as above. Every
+// other setting, the sensors' and the estimator's included, is base's.
+MonteCarloConfig for_combination(const MonteCarloConfig& base, const Combination& k);
+
+// The verification's two goals for one combination, from its Monte Carlo (truth and estimator
+// feedback must both have been run): tracking RMS with the estimator in the loop within
+// kTrackingRatioGoal times the truth feedback's (theta and phi, means over the seeds), and every
+// NEES of the estimator-feedback runs inside its 99.9 % chi-square bounds.
+constexpr double kTrackingRatioGoal = 2.0;
+struct CombinationGoals {
+  bool judged = false;  // false: a source was not run or had no successful run
+  double theta_ratio = 0, phi_ratio = 0;
+  bool tracking_met = false;
+  bool nees_met = false;
+  std::vector<std::string> nees_outside;  // "nees.attitude6 7.1 outside [5.2, 6.9]"
+};
+CombinationGoals judge(const MonteCarloResult& r);
+
+struct CombinationResult {
+  Combination combination;
+  MonteCarloConfig config;
+  MonteCarloResult result;
+  CombinationGoals goals;
+};
+// Runs for_combination(base, k) for each k in turn (each one's seeds in parallel, as
+// run_monte_carlo).
+std::vector<CombinationResult> run_combinations(const MonteCarloConfig& base, const std::vector<Combination>& ks,
+                                                const std::function<void(int done, int total)>& progress = {});
+// {"tool": "heliest-results --combinations", "combinations": [{"helicopter", "controller", "goals",
+// "monte_carlo": to_json of its Monte Carlo}, ...]}
+std::string combinations_json(const std::vector<CombinationResult>& r);
 
 // progress(done, total) is called from the worker threads (serialised) after each run; may be empty.
 MonteCarloResult run_monte_carlo(const MonteCarloConfig& c,
