@@ -2,7 +2,9 @@
 // counter "rtf". Open loop (the model alone, trim controls held) and the scenario with the controller
 // on the truth, on raw sensors, on the library's Estimator and on dead reckoning (the Estimator runs
 // beside every feedback source). The BM_XCell60 rows: the same with the small helicopter (its scenario
-// with the steps it flies, 10 / -10 deg: tests/sim/test_xcell60.cpp).
+// with the steps it flies, 10 / -10 deg: tests/sim/test_xcell60.cpp). The *Lqr rows: the estimator in
+// the loop with the linear controller (the paper's verification flies both, heliest-results
+// --combinations).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -14,10 +16,12 @@ using namespace heliest_sim;
 
 namespace {
 
-void run_scenario(benchmark::State& state, FeedbackSource f, Helicopter h = Helicopter::kA109) {
+void run_scenario(benchmark::State& state, FeedbackSource f, Helicopter h = Helicopter::kA109,
+                  ControllerKind k = ControllerKind::kIoLinearising) {
   const Model m = Model::of(h);
   ScenarioConfig c;
   c.feedback = f;
+  c.controller = k;
   if (h == Helicopter::kXCell60) {
     c.theta_cmd = 10.0 * heliest::deg;
     c.phi_cmd = -10.0 * heliest::deg;
@@ -43,6 +47,13 @@ void BM_XCell60ScenarioTruthFeedback(benchmark::State& s) {
 }
 void BM_XCell60ScenarioEstimatorFeedback(benchmark::State& s) {
   run_scenario(s, FeedbackSource::kEstimator, Helicopter::kXCell60);
+}
+
+void BM_ScenarioEstimatorFeedbackLqr(benchmark::State& s) {
+  run_scenario(s, FeedbackSource::kEstimator, Helicopter::kA109, ControllerKind::kLqr);
+}
+void BM_XCell60ScenarioEstimatorFeedbackLqr(benchmark::State& s) {
+  run_scenario(s, FeedbackSource::kEstimator, Helicopter::kXCell60, ControllerKind::kLqr);
 }
 
 // Open loop: the model integrated at the scenario's fixed step with the hover trim held, no controller.
@@ -83,4 +94,6 @@ BENCHMARK(BM_XCell60ModelDerivative);
 BENCHMARK(BM_XCell60OpenLoopHover)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_XCell60ScenarioTruthFeedback)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_XCell60ScenarioEstimatorFeedback)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScenarioEstimatorFeedbackLqr)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_XCell60ScenarioEstimatorFeedbackLqr)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -17,7 +17,10 @@ namespace {
 using heliest::pi;
 
 // Air-relative velocity of a point r (body axes, from the CG).
-Vec3 point_velocity(const Vec3& v_b, const Vec3& w_b, const Vec3& r) { return v_b + w_b.cross(r); }
+inline Vec3 point_velocity(const Vec3& v_b, const Vec3& w_b, const Vec3& r) {
+  return {v_b.x() + (w_b.y() * r.z() - w_b.z() * r.y()), v_b.y() + (w_b.z() * r.x() - w_b.x() * r.z()),
+          v_b.z() + (w_b.x() * r.y() - w_b.y() * r.x())};
+}
 
 // Surface force with the report's stall limit: linear (ZUU |u| u + ZUW |u| w) in the small-angle
 // regime, stalled (ZMAX |V| w, V the total air speed at the surface) beyond |w| > 0.3 |u|.
@@ -57,8 +60,8 @@ HeffleyMnichModel::HeffleyMnichModel(const ModelParameters& p, double gravity) :
 
 // Main rotor, as the report: CG velocities (u, v, w) and body rates (p, q); the rate effects enter
 // through the flapping. Forces at the hub in body axes, small tip-path-plane angles.
-RotorOutput HeffleyMnichModel::main_rotor(const Vec3& v_b, const Vec3& w_b, double rho, const Controls& c,
-                                          Vec3& f_b, Vec3& m_hub_b) const {
+void HeffleyMnichModel::main_rotor(const Vec3& v_b, const Vec3& w_b, double rho, const Controls& c, Vec3& f_b,
+                                   Vec3& m_hub_b, RotorOutput& out) const {
   const RotorParameters& r = p_.main_rotor;
   const double u = v_b.x(), v = v_b.y(), w = v_b.z();
   const double p = w_b.x(), q = w_b.y();
@@ -99,7 +102,6 @@ RotorOutput HeffleyMnichModel::main_rotor(const Vec3& v_b, const Vec3& w_b, doub
   const double u2 = u * u + v * v;
   const InflowSolution s = solve_inflow(rho * mr_.two_area, u2, kt, wb, wr);
 
-  RotorOutput out;
   out.inflow = s.v;
   out.iterations = s.iterations;
   out.a1 = a1;
@@ -114,12 +116,11 @@ RotorOutput HeffleyMnichModel::main_rotor(const Vec3& v_b, const Vec3& w_b, doub
                  0.0);
   // Induced + profile power; the parasite and climb terms are added in loads().
   out.power = out.thrust * s.v + rho * mr_.profile_per_rho * (mr_.omega_r * mr_.omega_r + 4.6 * u2);
-  return out;
 }
 
 // Tail rotor: the report's thrust/inflow with vr = -(v - r D + p H) normal to the disc (thrust along +y),
 // vhat^2 = (w + q D)^2 + u^2 + vr (vr - 2 vi); here from the hub's air velocity, which is that.
-RotorOutput HeffleyMnichModel::tail_rotor(const Vec3& v_hub_b, double rho, double theta0t) const {
+void HeffleyMnichModel::tail_rotor(const Vec3& v_hub_b, double rho, double theta0t, RotorOutput& out) const {
   const double vr = -v_hub_b.y();
   const double kt = rho * tr_.kt_per_rho;
   // theta0t is the root pitch, as the report writes the tail rotor: vb = vr + 2/3 Omega R (theta_0t +
@@ -127,12 +128,10 @@ RotorOutput HeffleyMnichModel::tail_rotor(const Vec3& v_hub_b, double rho, doubl
   const double vb = vr + 2.0 / 3.0 * tr_.omega_r * (theta0t + 0.75 * p_.tail_rotor.twist);
   const double u2 = v_hub_b.x() * v_hub_b.x() + v_hub_b.z() * v_hub_b.z();
   const InflowSolution s = solve_inflow(rho * tr_.two_area, u2, kt, vb, vr);
-  RotorOutput out;
   out.inflow = s.v;
   out.iterations = s.iterations;
   out.thrust = kt * (vb - s.v);
   out.power = out.thrust * s.v;  // the report's tail-rotor power: induced only
-  return out;
 }
 
 Loads HeffleyMnichModel::loads(const StateVector& x, const Controls& u) const {
@@ -143,13 +142,13 @@ Loads HeffleyMnichModel::loads(const StateVector& x, const Controls& u) const {
 
   const Vec3 r_mr(p_.main_rotor.x, p_.main_rotor.y, p_.main_rotor.z);
   Vec3 f_mr, m_mr;
-  l.main_rotor = main_rotor(v_b, w_b, rho, u, f_mr, m_mr);
+  main_rotor(v_b, w_b, rho, u, f_mr, m_mr, l.main_rotor);
   l.force_b += f_mr;
   l.moment_b += m_mr + r_mr.cross(f_mr);
   const double vi = l.main_rotor.inflow;
 
   const Vec3 r_tr(p_.tail_rotor.x, p_.tail_rotor.y, p_.tail_rotor.z);
-  l.tail_rotor = tail_rotor(point_velocity(v_b, w_b, r_tr), rho, u(3));
+  tail_rotor(point_velocity(v_b, w_b, r_tr), rho, u(3), l.tail_rotor);
   const Vec3 f_tr(0.0, l.tail_rotor.thrust, 0.0);
   l.force_b += f_tr;
   l.moment_b += r_tr.cross(f_tr);

@@ -25,9 +25,10 @@ class HeffleyMnichModel {
   Loads loads(const StateVector& x, const Controls& u) const;
 
  private:
-  RotorOutput main_rotor(const Vec3& v_b, const Vec3& w_b, double rho, const Controls& u, Vec3& f_b,
-                         Vec3& m_hub_b) const;
-  RotorOutput tail_rotor(const Vec3& v_hub_b, double rho, double theta0t) const;
+  // Each writes its rotor's output into out (the caller's Loads: no copy of the struct on the way).
+  void main_rotor(const Vec3& v_b, const Vec3& w_b, double rho, const Controls& u, Vec3& f_b, Vec3& m_hub_b,
+                  RotorOutput& out) const;
+  void tail_rotor(const Vec3& v_hub_b, double rho, double theta0t, RotorOutput& out) const;
 
   // Constants of the report's rotor equations, computed once (per unit air density where they
   // scale with it; the density itself varies with altitude).
