@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <initializer_list>
 
 #include "heliest_sim/estimator_observer.hpp"
@@ -11,11 +10,7 @@
 namespace heliest_sim {
 namespace {
 
-void put(std::string& s, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, ",%.9g", v);
-  s += buf;
-}
+using heliest::io::detail::put;  // ",%.9g"
 void put(std::string& s, const Vec3& v) {
   put(s, v.x());
   put(s, v.y());
@@ -62,9 +57,9 @@ std::string timeseries_header() {
 }
 
 std::string timeseries_row(const StepRecord& r) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", r.t);
-  std::string s = buf;
+  std::string s;
+  s.reserve(2048);  // a row is some 1200 characters
+  heliest::io::detail::append_number(s, r.t);
   put(s, r.truth.p_n);
   put(s, r.v_n);
   put(s, r.attitude.phi);

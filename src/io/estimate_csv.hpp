@@ -6,6 +6,7 @@
 // byte-identical files.
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -39,15 +40,27 @@ inline std::string estimate_columns(const char* prefix = "") {
 inline std::string estimate_csv_header() { return "time[s]" + estimate_columns() + "\n"; }
 
 namespace detail {
-inline void put(std::string& s, double v) {
+// printf's "%.9g" and "%llu" appended, through std::to_chars: the same text as printf's in the C
+// locale (general format, precision 9; "inf" and "nan" with their signs), without printf's format
+// parsing and multi-precision digits (heliest-sim writes some 120 numbers per row).
+inline void append_number(std::string& s, double v) {
   char b[32];
-  std::snprintf(b, sizeof b, ",%.9g", v);
-  s += b;
+  const std::to_chars_result r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 9);
+  s.append(b, static_cast<std::size_t>(r.ptr - b));
+}
+inline void append_number(std::string& s, unsigned long long v) {
+  char b[24];
+  const std::to_chars_result r = std::to_chars(b, b + sizeof b, v);
+  s.append(b, static_cast<std::size_t>(r.ptr - b));
+}
+// The number as a field after a comma.
+inline void put(std::string& s, double v) {
+  s += ',';
+  append_number(s, v);
 }
 inline void put(std::string& s, unsigned long long v) {
-  char b[32];
-  std::snprintf(b, sizeof b, ",%llu", v);
-  s += b;
+  s += ',';
+  append_number(s, v);
 }
 }  // namespace detail
 
