@@ -55,7 +55,8 @@ StateVector rigid_body_derivative(const StateVector& x, const MassProperties& mp
   const Mat3 c_nb = q.toRotationMatrix();  // unit by construction up to RK4 drift; renormalised per step
   StateVector dx;
   dx.segment<3>(0) = c_nb * v;
-  dx.segment<3>(3) = f_b / mp.mass + c_nb.transpose() * Vec3(0, 0, gravity) - w.cross(v);
+  // C_bn (0, 0, g): C_nb's bottom row times g.
+  dx.segment<3>(3) = f_b / mp.mass + c_nb.row(2).transpose() * gravity - w.cross(v);
   // qdot = 1/2 q (x) [0, w] (Hamilton product, body rate on the right).
   const Eigen::Quaterniond wq(0.0, w.x(), w.y(), w.z());
   const Eigen::Quaterniond qd = q * wq;

@@ -27,12 +27,24 @@ ExtState ext_derivative(const Model& m, const ExtState& x, const Controls& u) {
 }
 
 // k1 = ext_derivative(m, x, u), passed in: the loop already has it (its tail is the specific force
-// the accelerometers sample).
+// the accelerometers sample). The stages are the rigid body's alone (the increments' derivatives are
+// the stage's rate, its head, and its specific force): no 19-vector temporaries per stage.
 ExtState ext_rk4(const Model& m, const ExtState& x, const ExtState& k1, const Controls& u, double dt) {
-  const ExtState k2 = ext_derivative(m, x + 0.5 * dt * k1, u);
-  const ExtState k3 = ext_derivative(m, x + 0.5 * dt * k2, u);
-  const ExtState k4 = ext_derivative(m, x + dt * k3, u);
-  ExtState n = x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const StateVector x0 = x.head<kStateSize>();
+  Vec3 f2, f3, f4;
+  const StateVector k2 = m.derivative(x0 + 0.5 * dt * k1.head<kStateSize>(), u, &f2);
+  const StateVector k3 = m.derivative(x0 + 0.5 * dt * k2, u, &f3);
+  const StateVector k4 = m.derivative(x0 + dt * k3, u, &f4);
+  // The stage rates: the head's w_b at each stage (k1's tail already holds its own).
+  const Vec3 w2 = x0.segment<3>(10) + 0.5 * dt * k1.segment<3>(10);
+  const Vec3 w3 = x0.segment<3>(10) + 0.5 * dt * k2.segment<3>(10);
+  const Vec3 w4 = x0.segment<3>(10) + dt * k3.segment<3>(10);
+  ExtState n;
+  n.head<kStateSize>() = x0 + dt / 6.0 * (k1.head<kStateSize>() + 2.0 * k2 + 2.0 * k3 + k4);
+  n.segment<3>(kStateSize) = x.segment<3>(kStateSize) +
+                             dt / 6.0 * (k1.segment<3>(kStateSize) + 2.0 * w2 + 2.0 * w3 + w4);
+  n.segment<3>(kStateSize + 3) = x.segment<3>(kStateSize + 3) +
+                                 dt / 6.0 * (k1.segment<3>(kStateSize + 3) + 2.0 * f2 + 2.0 * f3 + f4);
   n.segment<4>(6).normalize();
   return n;
 }
