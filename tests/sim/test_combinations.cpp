@@ -199,7 +199,8 @@ TEST(CombinationGoals, RatioAndBoundsAsStated) {
 // up to 15 m/s, its integrators bring the errors down: at 12 s theta and phi within 0.2 deg, psi
 // within 1 deg, h within 1 m, and theta, psi and h smaller than 4 s before.
 TEST(CombinationGoals, XCell60OnTheLqrTracksItsReference) {
-  const MonteCarloConfig c = for_combination(MonteCarloConfig{}, {Helicopter::kXCell60, ControllerKind::kLqr});
+  const MonteCarloConfig base;  // named: GCC 12 at -O3 warns of a temporary's vector as maybe uninitialised
+  const MonteCarloConfig c = for_combination(base, {Helicopter::kXCell60, ControllerKind::kLqr});
   ScenarioConfig s = c.scenario;
   s.duration = 12.0;
   const Model m = Model::of(c.helicopter);
