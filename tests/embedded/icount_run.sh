@@ -20,10 +20,10 @@ compile "$out" firmware startup trig icount_main
 # Regression guards, not the issue's goals (under 5 000 instructions per IMU step on average, under
 # 20 000 for the worst step): the figures measured on 2026-12-22 after issue 15's structured
 # arithmetic (docs/performance.md: 7 285, 16 212 and 48 231 mean; 14 921, 57 775 and 308 507 worst;
-# the coupled row 44 251 and 294 087 after its Joseph form by rank-M factors)
+# the coupled row 44 444 and 294 325 after its Joseph form by rank-M factors and the shared repair)
 # plus about 20 %, mean and worst step per run. The count is deterministic, so a step above them is a
 # change in the code, never noise. Raise them with a reason, lower them when a speed-up lands.
-declare -A budget_mean=([attitude]=8800 [decoupled]=19500 [coupled]=53100)
+declare -A budget_mean=([attitude]=8800 [decoupled]=19500 [coupled]=53300)
 declare -A budget_worst=([attitude]=18300 [decoupled]=69500 [coupled]=352900)
 # The estimate against the hover's truth after its first 5 s (milli-degrees, millimetres; measured
 # 77, 77 and 608 mdeg, -, 169 and 259 mm): the figures count an estimator that works.

@@ -22,18 +22,18 @@ template <typename S>
 class Integrity : public ::testing::Test {};
 TYPED_TEST_SUITE(Integrity, heliest::test::Scalars, heliest::test::ScalarNames);
 
-template <typename S>
-Matrix6<S> random_spd(heliest::test::Rng& rng) {
-  Eigen::Matrix<double, 6, 6> A;
-  for (int i = 0; i < 36; ++i) A(i / 6, i % 6) = rng.normal();
-  const Eigen::Matrix<double, 6, 6> P = A * A.transpose() + 0.1 * Eigen::Matrix<double, 6, 6>::Identity();
-  return P.cast<S>();
+template <typename S, int N = 6>
+Eigen::Matrix<S, N, N> random_spd(heliest::test::Rng& rng) {
+  Eigen::Matrix<double, N, N> A;
+  for (int i = 0; i < N * N; ++i) A(i / N, i % N) = rng.normal();
+  const Eigen::Matrix<double, N, N> P = A * A.transpose() + 0.1 * Eigen::Matrix<double, N, N>::Identity();
+  return P.template cast<S>();
 }
 
-template <typename S>
-double min_eigenvalue(const Matrix6<S>& P) {
-  const Eigen::Matrix<double, 6, 6> d = P.template cast<double>();
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>((d + d.transpose()) / 2).eigenvalues().minCoeff();
+template <typename S, int N>
+double min_eigenvalue(const Eigen::Matrix<S, N, N>& P) {
+  const Eigen::Matrix<double, N, N> d = P.template cast<double>();
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>>((d + d.transpose()) / 2).eigenvalues().minCoeff();
 }
 
 TYPED_TEST(Integrity, HealthyCovariancesPassUntouched) {
@@ -50,16 +50,18 @@ TYPED_TEST(Integrity, HealthyCovariancesPassUntouched) {
   }
 }
 
-TYPED_TEST(Integrity, EveryCorruptionIsFoundAndRepaired) {
-  using S = TypeParam;
-  heliest::test::Rng rng(2);
-  Vector6<S> init;
-  init << S(1e-4), S(2e-4), S(3e-4), S(1e-6), S(2e-6), S(3e-6);
+// At both sizes the filters use: the decoupled filters' 6 x 6 (two blocks) and the coupled filter's
+// 15 x 15 (five), one corruption each time; the repair's result against an eigendecomposition.
+template <typename S, int N>
+void check_repairs(heliest::test::Rng& rng) {
+  using Mat = Eigen::Matrix<S, N, N>;
+  Eigen::Matrix<S, N, 1> init;
+  for (int i = 0; i < N; ++i) init(i) = S(1e-4) * S(1 + i % 3) * (i % 6 < 3 ? S(1) : S(0.01));
   const S nan = std::numeric_limits<S>::quiet_NaN();
   for (int i = 0; i < 200; ++i) {
-    const Matrix6<S> good = random_spd<S>(rng);
-    Matrix6<S> P = good;
-    const int kind = i % 5, r = int(rng.next() % 6), c = int((r + 1 + rng.next() % 5) % 6);
+    const Mat good = random_spd<S, N>(rng);
+    Mat P = good;
+    const int kind = i % 5, r = int(rng.next() % N), c = int((r + 1 + rng.next() % (N - 1)) % N);
     if (kind == 0) P(r, c) += S(0.5) * (std::abs(P(r, c)) + S(1));  // asymmetric
     if (kind == 1) P(r, r) = -P(r, r);                              // negative variance
     if (kind == 2) P(r, c) = P(c, r) = nan;                          // NaN
@@ -67,23 +69,41 @@ TYPED_TEST(Integrity, EveryCorruptionIsFoundAndRepaired) {
       P(r, c) = P(c, r) = S(2) * std::sqrt(P(r, r) * P(c, c));
     }
     if (kind == 4) P(r, r) = S(0);                                   // a variance collapsed to zero
-    EXPECT_FALSE(covariance_ok(P)) << "kind " << kind;
+    EXPECT_FALSE(covariance_ok(P)) << "N " << N << " kind " << kind;
     const std::uint8_t done = repair_covariance(P, init);
     EXPECT_NE(done, repair_none);
-    EXPECT_TRUE(covariance_ok(P)) << "kind " << kind;
-    EXPECT_GT(min_eigenvalue(P), 0) << "kind " << kind;
+    EXPECT_TRUE(covariance_ok(P)) << "N " << N << " kind " << kind;
+    EXPECT_GT(min_eigenvalue(P), 0) << "N " << N << " kind " << kind;
     EXPECT_EQ(P, P.transpose());
-    // A block left as it was is the (symmetrised) original.
-    for (int b = 0; b < 2; ++b) {
-      const std::uint8_t reset = b == 0 ? repair_reset_first_block : repair_reset_second_block;
-      if (done & reset) {
-        EXPECT_EQ(Matrix3<S>(P.template block<3, 3>(3 * b, 3 * b)),
-                  Matrix3<S>(init.template segment<3>(3 * b).asDiagonal()));
-      } else if (kind != 0) {
-        EXPECT_EQ(Matrix3<S>(P.template block<3, 3>(3 * b, 3 * b)), Matrix3<S>(good.template block<3, 3>(3 * b, 3 * b)));
+    // A block reset is its initial covariance, alone in its rows; a block left as it was is the
+    // (symmetrised) original. The first two blocks have a bit each, the coupled filter's later three
+    // one between them.
+    bool later_reset = false;
+    for (int b = 0; b < N / 3; ++b) {
+      const Matrix3<S> block = P.template block<3, 3>(3 * b, 3 * b);
+      const Matrix3<S> start = init.template segment<3>(3 * b).asDiagonal();
+      bool alone = true;
+      for (int j = 0; j < N; ++j)
+        for (int k = 0; k < 3; ++k) alone = alone && (j / 3 == b || P(3 * b + k, j) == S(0));
+      const bool reset = block == start && alone;
+      if (b == 0) {
+        EXPECT_EQ(reset, (done & repair_reset_first_block) != 0) << "N " << N << " kind " << kind;
+      } else if (b == 1) {
+        EXPECT_EQ(reset, (done & repair_reset_second_block) != 0) << "N " << N << " kind " << kind;
+      }
+      later_reset = later_reset || (b >= 2 && reset);
+      if (!reset && kind != 0) {
+        EXPECT_EQ(block, Matrix3<S>(good.template block<3, 3>(3 * b, 3 * b))) << "N " << N << " block " << b;
       }
     }
+    EXPECT_EQ(later_reset, (done & repair_reset_later_block) != 0) << "N " << N << " kind " << kind;
   }
+}
+
+TYPED_TEST(Integrity, EveryCorruptionIsFoundAndRepaired) {
+  heliest::test::Rng rng(2);
+  check_repairs<TypeParam, 6>(rng);
+  check_repairs<TypeParam, 15>(rng);
 }
 
 // The check's Cholesky against the eigenvalues, at both sizes the filters use (6 and the coupled

@@ -33,7 +33,8 @@ enum CovarianceRepair : std::uint8_t {
   repair_symmetrised = 1u << 0,
   repair_reset_first_block = 1u << 1,   ///< A (attitude, or position) back to its initial covariance
   repair_reset_second_block = 1u << 2,  ///< D (bias, or velocity) back to its initial covariance
-  repair_dropped_cross = 1u << 3,       ///< B set to zero
+  repair_dropped_cross = 1u << 3,       ///< B set to zero (every block off the diagonal)
+  repair_reset_later_block = 1u << 4,   ///< a later block of the coupled filter's 15 x 15 P reset
 };
 
 /// How much of the check to run. A propagation takes a positive definite P to Phi P Phi^T + Q_d:
@@ -69,30 +70,33 @@ bool covariance_ok(const Eigen::Matrix<Scalar, N, N>& P, CovarianceCheck depth =
   return positive_definite(P);
 }
 
-/// Repairs P in place (see the file comment); initial holds the diagonal of the initial covariance
-/// (all positive). Returns CovarianceRepair bits; repair_none when P passed the check of the given
-/// depth (a repair, once needed, always ends with the full check).
-template <typename Scalar>
-std::uint8_t repair_covariance(Matrix6<Scalar>& P, const Vector6<Scalar>& initial,
+/// Repairs P in place (see the file comment), for any P of 3 x 3 blocks: the decoupled filters'
+/// 6 x 6 (two blocks) and the coupled filter's 15 x 15 (five: attitude, velocity, position, gyro and
+/// accelerometer bias). initial holds the diagonal of the initial covariance (all positive). Returns
+/// CovarianceRepair bits; repair_none when P passed the check of the given depth (a repair, once
+/// needed, always ends with the full check). "Dropped cross" keeps the diagonal blocks alone.
+template <typename Scalar, int N>
+std::uint8_t repair_covariance(Eigen::Matrix<Scalar, N, N>& P, const Eigen::Matrix<Scalar, N, 1>& initial,
                                CovarianceCheck depth = CovarianceCheck::full) {
+  static_assert(N % 3 == 0 && N >= 6, "a covariance of 3 x 3 blocks");
   if (covariance_ok(P, depth)) return repair_none;
   std::uint8_t done = 0;
-  const Matrix6<Scalar> sym = (P + P.transpose()) / Scalar(2);
+  const Eigen::Matrix<Scalar, N, N> sym = symmetric_part(P);
   if (is_finite(P) && sym != P) done |= repair_symmetrised;
   P = sym;
-  for (int b = 0; b < 2; ++b) {
-    const Matrix3<Scalar> block = P.template block<3, 3>(3 * b, 3 * b);
-    const bool good = is_finite(block) && block.diagonal().minCoeff() > Scalar(0) &&
-                      positive_definite(block);
-    if (good) continue;
-    P.template block<3, 3>(3 * b, 3 * b) = initial.template segment<3>(3 * b).asDiagonal();
-    P.template block<3, 3>(3 * b, 3 * (1 - b)).setZero();
-    P.template block<3, 3>(3 * (1 - b), 3 * b).setZero();
-    done |= b == 0 ? repair_reset_first_block : repair_reset_second_block;
+  for (int b = 0; b < N; b += 3) {
+    // A symmetric block with a Cholesky factor has a positive diagonal: no test of its own.
+    const Matrix3<Scalar> block = P.template block<3, 3>(b, b);
+    if (is_finite(block) && positive_definite(block)) continue;
+    P.template middleRows<3>(b).setZero();
+    P.template middleCols<3>(b).setZero();
+    P.template block<3, 3>(b, b) = initial.template segment<3>(b).asDiagonal();
+    done |= b == 0 ? repair_reset_first_block : b == 3 ? repair_reset_second_block : repair_reset_later_block;
   }
   if (!covariance_ok(P)) {
-    P.template topRightCorner<3, 3>().setZero();
-    P.template bottomLeftCorner<3, 3>().setZero();
+    for (int b = 0; b < N; b += 3)
+      for (int c = 0; c < N; c += 3)
+        if (c != b) P.template block<3, 3>(b, c).setZero();
     done |= repair_dropped_cross;
   }
   return done;
