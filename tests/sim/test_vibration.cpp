@@ -1,9 +1,11 @@
 // Rotor-harmonic vibration on the IMU (issue 16 part 4, vibration.hpp) against independent oracles:
-// the exact increment against composite Simpson quadrature of the tone; the tone's frequency in the
+// the exact increment against composite Simpson quadrature of the tone, and late in a long flight against
+// the same integral in long double; the tone's frequency in the
 // 100 Hz increments against the folding formula and its amplitude against the interval mean's
 // attenuation |sin(pi f T) / (pi f T)|; and the estimator on the X-Cell with and without it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -58,6 +60,40 @@ TEST(Vibration, IncrementIsTheQuadratureOfTheTone) {
   }
   // Off: nothing.
   EXPECT_EQ(vibration_integral(VibrationConfig{}, rotor_of(Helicopter::kXCell60), 0.0, 0.01).rate, Vec3::Zero());
+}
+
+// Late in a long flight and over short intervals, against the difference of cosines in long double
+// (64-bit mantissa: at t = 4e4 s the phases, some 6e6 rad, are rounded to 4e-13 rad instead of 1e-9 in
+// double). Each increment's error against the tone's amplitude times the interval is held to 1e-8: the
+// double phase's own rounding (1e-9 rad) passes, where the difference of two double cosines is off by
+// that rounding over the interval's phase, w dt (5e-7 of the amplitude at 10 us).
+TEST(Vibration, IncrementsLateInALongFlightKeepTheirPrecision) {
+  const VibrationConfig c = on();
+  double worst = 0;
+  for (Helicopter h : {Helicopter::kA109, Helicopter::kXCell60}) {
+    const RotorHarmonics r = rotor_of(h);
+    for (const double t0 : {4.0e4 + 0.0123, 4.0e4 + 7.5}) {
+      for (const double dt : {1e-5, 1e-3, 1e-2}) {
+        const double t1 = t0 + dt;
+        const VibrationIncrement v = vibration_integral(c, r, t0, t1);
+        // The oracle, by axis: both harmonics' integrals in long double.
+        for (int i = 0; i < 3; ++i) {
+          long double f = 0;
+          double amplitude = 0;
+          for (const auto& [hm, w] : {std::pair{c.once, r.omega}, std::pair{c.blade, r.blades * r.omega}}) {
+            const long double lw = w, p = hm.phase(i);
+            f += hm.specific_force(i) * (std::cos(lw * t0 + p) - std::cos(lw * t1 + p)) / lw;
+            amplitude += std::fabs(hm.specific_force(i));
+          }
+          if (amplitude == 0) continue;  // an axis without a tone
+          const double e = std::fabs(v.specific_force(i) - double(f)) / (amplitude * dt);
+          EXPECT_LT(e, 1e-8) << to_string(h) << " t0 " << t0 << " dt " << dt << " axis " << i;
+          worst = std::max(worst, e);
+        }
+      }
+    }
+  }
+  std::printf("worst error %.3g of the amplitude times the interval (bound 1e-8)\n", worst);
 }
 
 // The IMU's 100 Hz increments of the N/rev tone alone (noise off, no motion): the periodogram's peak
