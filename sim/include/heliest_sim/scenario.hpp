@@ -102,7 +102,10 @@ struct RunSummary {
 
 class ScenarioRunner {
  public:
+  // m is kept by reference (not copied: runs are many and the model is large) and must outlive
+  // the runner; a temporary model does not compile.
   ScenarioRunner(const Model& m, const ScenarioConfig& c);
+  ScenarioRunner(const Model&& m, const ScenarioConfig& c) = delete;
 
   // The estimator and dead-reckoning observers. Not owned. Unless replaced here, every run makes
   // its own EstimatorObserver / DeadReckoningObserver around the library's Estimator, so that
