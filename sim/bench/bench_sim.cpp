@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "heliest_sim/monte_carlo.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
 
@@ -22,9 +23,9 @@ void run_scenario(benchmark::State& state, FeedbackSource f, Helicopter h = Heli
   ScenarioConfig c;
   c.feedback = f;
   c.controller = k;
-  if (h == Helicopter::kXCell60) {
-    c.theta_cmd = 10.0 * heliest::deg;
-    c.phi_cmd = -10.0 * heliest::deg;
+  if (h == Helicopter::kXCell60) {  // the steps it flies (monte_carlo.hpp)
+    c.theta_cmd = kXCell60ThetaCmd;
+    c.phi_cmd = kXCell60PhiCmd;
   }
   double simulated = 0;
   for (auto _ : state) {

@@ -113,23 +113,26 @@ void Step(benchmark::State& state) {
   };
   long steps = 0, resets = 0, base = count(est->estimate());
   bool navigating = true;
+  const auto tally = [&] {  // the cycle's verdict: still navigating, its resets
+    navigating = navigating && est->estimate().mode == heliest::EstimatorMode::navigating;
+    resets += count(est->estimate()) - base;
+  };
   for (auto _ : state) {
     t += 10000;
     push(*est, h, t, extra);
     benchmark::DoNotOptimize(est->step(t));
     if (++steps % kCycle == 0) {
       state.PauseTiming();
-      navigating = navigating && est->estimate().mode == heliest::EstimatorMode::navigating;
-      resets += count(est->estimate()) - base;
+      tally();
       est.emplace(cfg);
       t = warm_up(*est, h);
       base = count(est->estimate());
       state.ResumeTiming();
     }
   }
-  navigating = navigating && est->estimate().mode == heliest::EstimatorMode::navigating;
+  tally();
   state.counters["navigating"] = navigating ? 1 : 0;
-  state.counters["resets"] = double(resets + count(est->estimate()) - base);
+  state.counters["resets"] = double(resets);
 }
 
 #define HELIEST_BENCH_STEPS(mode)                                                     \

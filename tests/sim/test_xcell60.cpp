@@ -13,6 +13,7 @@
 #include "heliest_sim/atmosphere.hpp"
 #include "heliest_sim/cli.hpp"
 #include "heliest_sim/linearise.hpp"
+#include "heliest_sim/monte_carlo.hpp"
 #include "heliest_sim/scenario.hpp"
 #include "heliest_sim/trim.hpp"
 
@@ -186,8 +187,8 @@ TEST(XCell60, TailRotorThrustSlopeIsEquationNine) {
 TEST(XCell60, FliesThePapersStepsWithinItsTailRotorsAuthority) {
   const Model m(kP);
   ScenarioConfig c;
-  c.theta_cmd = 10.0 * heliest::deg;
-  c.phi_cmd = -10.0 * heliest::deg;
+  c.theta_cmd = kXCell60ThetaCmd;  // the steps the verification flies (monte_carlo.hpp)
+  c.phi_cmd = kXCell60PhiCmd;
   const RunSummary s = ScenarioRunner(m, c).run();
   ASSERT_TRUE(s.ok) << s.message;
   EXPECT_LT(s.max_steady_error(0), 0.2 * heliest::deg);

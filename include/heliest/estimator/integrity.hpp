@@ -2,8 +2,8 @@
 // Integrity of a filter's error covariance: the check the Estimator runs after every step, and the
 // repair when it fails.
 //
-// Both filters keep P = [[A, B], [B^T, D]] (6x6: attitude and bias, or position and velocity) and
-// symmetrise after every operation, so in exact arithmetic the check never fails. It is there for
+// The decoupled filters keep P = [[A, B], [B^T, D]] (6x6: attitude and bias, or position and
+// velocity), the coupled one a 15x15 P of five 3x3 blocks; all symmetrise after every operation, so in exact arithmetic the check never fails. It is there for
 // what finite precision, overflow or a wrong configuration can still do: lose symmetry, drive a
 // variance to zero or below, or leave an indefinite matrix that a later gain would amplify.
 //
@@ -12,8 +12,8 @@
 // the steps that fused a measurement, and periodically).
 // Repair, smallest change first: symmetrise; a diagonal block that is not finite or not positive
 // definite is reset to its initial covariance (a fresh start of those three states) and its
-// cross-covariance dropped; if the whole is still not positive definite the cross-covariance B is
-// dropped (a block-diagonal matrix with positive definite blocks is positive definite).
+// cross-covariance dropped; if the whole is still not positive definite every block off the diagonal
+// (B in the 6x6) is dropped (a block-diagonal matrix with positive definite blocks is positive definite).
 
 #include <cmath>
 #include <cstdint>
